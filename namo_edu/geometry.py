@@ -1,0 +1,213 @@
+"""Geometry: footprints, overlaps, swept regions and a vectorised collision check.
+
+Everything here is plain shapely and numpy; nothing knows about physics or planners.
+
+* **footprint** — the region the robot needs clear (paper Sec. IV-B): the straight path
+  rectangle ``O_n`` (:func:`straight_path`), or the full-size body swept along the poses
+  of a path (:func:`swept_body`).
+* :func:`overlapping` — which objects overlap a footprint; a sub-goal succeeds when this
+  count goes down (Sec. IV-C).
+* :func:`push_sweep` — the region an object would sweep when pushed along φ until it
+  leaves the footprint: the Level-2 goal of its blocking objects (Sec. IV-B).
+* :class:`CollisionChecker` — many robot poses against all objects and the walls at
+  once, by the separating-axis test in numpy.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+from shapely.geometry import Polygon
+from shapely.geometry.base import BaseGeometry
+
+from .model import AREA_EPS, PathSpec, Point, Pose, RobotSpec, Room, Scenario, WorldState, rectangle
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+
+def polygon(vertices: Sequence[Point]) -> Polygon:
+    return Polygon(vertices)
+
+
+def room_polygon(room: Room) -> Polygon:
+    x0, y0, x1, y1 = room
+    return shapely.box(x0, y0, x1, y1)
+
+
+def robot_body(pose: Pose, robot: RobotSpec, scale: float = 1.0) -> Polygon:
+    """The robot rectangle at ``pose``; ``scale`` multiplies both sides (shrinking, Sec. IV-A)."""
+    return Polygon(rectangle(pose, robot.length * scale, robot.width * scale))
+
+
+def straight_path(center: Point, angle: float, path: PathSpec) -> Polygon:
+    """The straight path footprint ``O_n``: a ``path.length`` × ``path.width`` rectangle."""
+    return Polygon(rectangle(Pose(center[0], center[1], angle), path.length, path.width))
+
+
+def path_ends(center: Point, angle: float, path: PathSpec) -> tuple[Pose, Pose]:
+    """Start and goal ends of a straight path (on its centre line)."""
+    h = path.length / 2.0
+    c, s = math.cos(angle), math.sin(angle)
+    return (
+        Pose(center[0] - c * h, center[1] - s * h, angle),
+        Pose(center[0] + c * h, center[1] + s * h, angle),
+    )
+
+
+def swept_body(poses: Iterable[Pose], robot: RobotSpec, scale: float = 1.0) -> BaseGeometry:
+    """Union of the robot body over ``poses``: the footprint of a path (Sec. IV-A)."""
+    return shapely.union_all([robot_body(p, robot, scale) for p in poses])
+
+
+def overlap_area(a: BaseGeometry, b: BaseGeometry) -> float:
+    return float(a.intersection(b).area)
+
+
+def overlapping(scenario: Scenario, state: WorldState, region: BaseGeometry) -> tuple[str, ...]:
+    """Names of the objects whose overlap with ``region`` exceeds :data:`AREA_EPS`."""
+    shapely.prepare(region)
+    out = []
+    for obstacle, verts in zip(scenario.obstacles, scenario.polygons(state), strict=True):
+        poly = Polygon(verts)
+        if region.intersects(poly) and overlap_area(region, poly) > AREA_EPS:
+            out.append(obstacle.name)
+    return tuple(out)
+
+
+def objects_overlap(a: Sequence[Point], b: Sequence[Point]) -> bool:
+    return overlap_area(Polygon(a), Polygon(b)) > AREA_EPS
+
+
+def swept_region(polygons: Iterable[Sequence[Point]]) -> BaseGeometry:
+    """Convex hull of an object's poses along a straight push: the region it swept."""
+    pts = [p for poly in polygons for p in poly]
+    return shapely.MultiPoint(pts).convex_hull
+
+
+def clearing_distance(
+    vertices: Sequence[Point], angle: float, region: BaseGeometry, cap: float
+) -> float:
+    """How far the polygon must translate along ``angle`` to leave ``region`` (≤ ``cap``)."""
+    poly = Polygon(vertices)
+    if overlap_area(poly, region) <= AREA_EPS:
+        return 0.0
+    ux, uy = math.cos(angle), math.sin(angle)
+    lo, hi = 0.0, cap
+    if overlap_area(shapely.affinity.translate(poly, ux * hi, uy * hi), region) > AREA_EPS:
+        return cap
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        moved = shapely.affinity.translate(poly, ux * mid, uy * mid)
+        if overlap_area(moved, region) > AREA_EPS:
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+def push_sweep(
+    vertices: Sequence[Point], angle: float, region: BaseGeometry, cap: float, margin: float = 0.1
+) -> BaseGeometry:
+    """The region the object would sweep if pushed along ``angle`` until it left ``region``.
+
+    Level 2 (paper Sec. IV-B) moves the blocking object out of this region — "the path of
+    o13" — before the Level-1 object's pushes are retried.
+    """
+    d = min(cap, clearing_distance(vertices, angle, region, cap) + margin)
+    ux, uy = math.cos(angle), math.sin(angle)
+    moved = [(x + ux * d, y + uy * d) for x, y in vertices]
+    return swept_region([vertices, moved])
+
+
+def inside_room(vertices: Sequence[Point], room: Room, tol: float = 1e-9) -> bool:
+    x0, y0, x1, y1 = room
+    return all(x0 - tol <= x <= x1 + tol and y0 - tol <= y <= y1 + tol for x, y in vertices)
+
+
+class CollisionChecker:
+    """Collision check of many robot rectangles at once against objects and walls.
+
+    The separating-axis theorem, vectorised with numpy: a rectangle and a convex polygon are
+    disjoint if their projections are disjoint on one of the rectangle's two axes or one of
+    the polygon's edge normals. Touching (penetration under ``tol``) is not a collision.
+
+    >>> from namo_edu import scenarios
+    >>> scene = scenarios.fig3_scene()
+    >>> checker = CollisionChecker(scene, scene.initial_state())
+    >>> checker.collides(np.array([[1.5, 3.0, 0.0], [9.5, 6.0, 0.0]]), 1.0, 1.0).tolist()
+    [False, True]
+    """
+
+    def __init__(
+        self, scenario: Scenario, state: WorldState, *, ignore: Iterable[str] = (), tol: float = 1e-9
+    ) -> None:
+        skip = set(ignore)
+        polys = [
+            np.asarray(v, dtype=float)
+            for o, v in zip(scenario.obstacles, scenario.polygons(state), strict=True)
+            if o.name not in skip
+        ]
+        self.room = scenario.room
+        self.tol = tol
+        k = max((len(p) for p in polys), default=3)
+        m = len(polys)
+        verts = np.zeros((m, k, 2))
+        for i, p in enumerate(polys):
+            verts[i, : len(p)] = p
+            verts[i, len(p) :] = p[-1]  # repeated vertex: a zero edge, never a separating axis
+        edges = np.roll(verts, -1, axis=1) - verts
+        normals = np.stack([edges[..., 1], -edges[..., 0]], axis=-1)
+        norm = np.linalg.norm(normals, axis=-1, keepdims=True)
+        normals = np.divide(normals, norm, out=np.zeros_like(normals), where=norm > 0)
+        proj = np.einsum("mkd,mjd->mkj", normals, verts)  # (m, k axes, k verts)
+        self._verts = verts
+        self._normals = normals
+        zero = norm[..., 0] == 0
+        self._nmin = np.where(zero, -np.inf, proj.min(axis=2))
+        self._nmax = np.where(zero, np.inf, proj.max(axis=2))
+        self._center = verts.mean(axis=1)
+        self._radius = np.linalg.norm(verts - self._center[:, None, :], axis=-1).max(axis=1)
+
+    def collides(self, poses: FloatArray, length: float, width: float) -> BoolArray:
+        """``poses`` (N, 3) → (N,) booleans: the rectangle collides with an object or a wall."""
+        q = np.asarray(poses, dtype=float).reshape(-1, 3)
+        hl, hw = 0.5 * length, 0.5 * width
+        c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
+        ex = hl * np.abs(c) + hw * np.abs(s)
+        ey = hl * np.abs(s) + hw * np.abs(c)
+        x0, y0, x1, y1 = self.room
+        tol = self.tol
+        hit = (q[:, 0] - ex < x0 - tol) | (q[:, 0] + ex > x1 + tol)
+        hit |= (q[:, 1] - ey < y0 - tol) | (q[:, 1] + ey > y1 + tol)
+        if self._verts.shape[0] == 0:
+            return hit
+        xy = q[:, :2]
+        # Broad phase: bounding circles.
+        d = np.linalg.norm(xy[:, None, :] - self._center[None, :, :], axis=-1)
+        near = d < self._radius[None, :] + math.hypot(hl, hw) + tol
+        if not near.any():
+            return hit
+        n_idx, m_idx = np.nonzero(near)
+        ca, sa = c[n_idx], s[n_idx]
+        verts = self._verts[m_idx]  # (P, k, 2)
+        rel = verts - xy[n_idx, None, :]
+        # Axes of the rectangle.
+        p1 = rel[..., 0] * ca[:, None] + rel[..., 1] * sa[:, None]
+        p2 = -rel[..., 0] * sa[:, None] + rel[..., 1] * ca[:, None]
+        sep = (p1.min(axis=1) >= hl - tol) | (p1.max(axis=1) <= -hl + tol)
+        sep |= (p2.min(axis=1) >= hw - tol) | (p2.max(axis=1) <= -hw + tol)
+        # Edge normals of the polygon.
+        nrm = self._normals[m_idx]  # (P, k, 2)
+        centre_proj = np.einsum("pkd,pd->pk", nrm, xy[n_idx])
+        ext = hl * np.abs(nrm[..., 0] * ca[:, None] + nrm[..., 1] * sa[:, None])
+        ext += hw * np.abs(-nrm[..., 0] * sa[:, None] + nrm[..., 1] * ca[:, None])
+        sep |= ((centre_proj - ext >= self._nmax[m_idx] - tol)
+                | (centre_proj + ext <= self._nmin[m_idx] + tol)).any(axis=1)
+        collide = np.zeros(q.shape[0], dtype=bool)
+        np.logical_or.at(collide, n_idx, ~sep)
+        return hit | collide

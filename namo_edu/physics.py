@@ -1,0 +1,576 @@
+"""Physics: the only module that imports pymunk.
+
+A :class:`World` is one live pymunk space for a scenario: the room's walls, every object
+as a body with top-down floor friction, and the 1 × 4 cm kinematic pusher ``O_g``.
+:meth:`World.simulate_push` performs the paper's linear push ``u = (O_j, φ, d)``
+(Sec. III and V):
+
+* the pusher is placed at the centre of mass of ``O_j`` oriented φ and backed off along
+  φ − π until it no longer overlaps ``O_j``; if it then overlaps another object or a wall,
+  the push is **infeasible**;
+* it is driven along φ at constant velocity ε until
+  (1) any object collides with a wall or an object that cannot be pushed (**blocked**),
+  (2) ``O_j`` no longer overlaps the region to clear (**cleared**), or
+  (3) the distance cap is reached (**capped**, ours);
+* then the space is stepped until every body is stationary (the paper's condition 3).
+
+Floor friction (design §1): every body is tied to the static body by a ``PivotJoint`` and a
+``GearJoint`` with ``max_bias = 0`` whose ``max_force`` is the Coulomb friction force
+μ·m·g and its rotational counterpart μ·g·∫r dm.
+
+Determinism: a state is restored into the same live space in place, and the outcome of a
+push depends on its inputs only, bit for bit. Chipmunk keeps hidden solver state between
+steps (cached contact impulses, constraint impulses, bias velocities); :meth:`World.restore`
+clears exactly that state for the bodies that took part in the last push.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import pymunk
+import shapely
+from pymunk._chipmunk import ffi, lib
+from shapely.geometry.base import BaseGeometry
+
+from .model import (
+    AREA_EPS,
+    Frame,
+    Point,
+    Pose,
+    Push,
+    PushOutcome,
+    PushStatus,
+    Scenario,
+    WorldState,
+    place_points,
+    polygons_overlap,
+    rectangle,
+)
+
+# Collision types.
+_OBJ, _OBJ_REST, _PUSHED, _PUSHED_REST, _IMMOVABLE, _PUSHER, _REGION = range(1, 8)
+_OBJECT_TYPES = (_OBJ, _OBJ_REST, _PUSHED, _PUSHED_REST)
+# Shape-filter categories.
+_CAT_SOLID, _CAT_TARGET, _CAT_REGION = 1, 2, 4
+_ALL = 0xFFFFFFFF
+_NO_HIT = ffi.new("cpShapeFilter *", (0, 0, 0))[0]
+_SOLID = ffi.new("cpShapeFilter *", (0, _CAT_SOLID, _ALL & ~_CAT_REGION))[0]
+_TARGET = ffi.new("cpShapeFilter *", (0, _CAT_SOLID | _CAT_TARGET, _ALL))[0]
+_REGION_FILTER = pymunk.ShapeFilter(categories=_CAT_REGION, mask=_CAT_TARGET)
+_IMPULSE_EPS = 1e-9  # a contact that transmits more than this (g·cm/s) is a collision
+_REST_DIST = 0.02  # an object this close to a wall at the start of a push rests against it
+
+
+@dataclass(frozen=True, slots=True)
+class PhysicsSettings:
+    """Simulation parameters; the defaults are the tested ones.
+
+    ``speed`` is the paper's constant pusher velocity ε (cm/s); ``max_distance`` the cap
+    of termination rule (3); ``frame_every`` how many steps between animation frames.
+    """
+
+    dt: float = 1.0 / 60.0
+    speed: float = 10.0
+    iterations: int = 10
+    floor_friction: float = 0.5
+    contact_friction: float = 0.3
+    gravity: float = 981.0
+    density: float = 1.0
+    max_distance: float = 10.0
+    settle_steps: int = 240
+    still_speed: float = 1e-3
+    frame_every: int = 3
+    backoff_gap: float = 1e-3
+    collision_slop: float = 0.005
+
+
+class World:
+    """One live pymunk space for ``scenario``; :meth:`simulate_push` runs pushes in it.
+
+    >>> from namo_edu import scenarios
+    >>> scene = scenarios.fig3_scene()
+    >>> world = World(scene)
+    >>> out = world.simulate_push(scene.initial_state(), Push("o13", math.pi / 2))
+    >>> out.status, out.blocking, out.moved
+    ('capped', None, ('o13',))
+    """
+
+    def __init__(self, scenario: Scenario, settings: PhysicsSettings | None = None) -> None:
+        self.scenario = scenario
+        self.settings = s = settings or PhysicsSettings()
+        space = pymunk.Space()
+        space.iterations = s.iterations
+        space.collision_slop = s.collision_slop
+        x0, y0, x1, y1 = scenario.room
+        dim = max(1.0, math.sqrt(sum(o.area for o in scenario.obstacles) / max(1, len(scenario.obstacles))))
+        space.use_spatial_hash(dim, 1000)
+        self.space = space
+        self._persistence = space.collision_persistence
+        static = space.static_body
+        thick = 10.0
+        walls = [
+            (x0 - thick, y0 - thick, x0, y1 + thick), (x1, y0 - thick, x1 + thick, y1 + thick),
+            (x0 - thick, y0 - thick, x1 + thick, y0), (x0 - thick, y1, x1 + thick, y1 + thick),
+        ]
+        for a, b, c, d in walls:
+            shape = pymunk.Poly(static, [(a, b), (c, b), (c, d), (a, d)])
+            shape.collision_type = _IMMOVABLE
+            shape.friction = s.contact_friction
+            space.add(shape)
+        self._bodies: list[pymunk.Body | None] = []
+        self._shapes: list[pymunk.Poly] = []
+        self._joints: list[tuple[pymunk.PivotJoint, pymunk.GearJoint] | None] = []
+        self._shape_index: dict[int, int] = {}
+        self._movable = [o.movable for o in scenario.obstacles]
+        for i, obstacle in enumerate(scenario.obstacles):
+            local = obstacle.local_vertices
+            if not obstacle.movable:
+                shape = pymunk.Poly(static, list(obstacle.vertices))
+                shape.collision_type = _IMMOVABLE
+                shape.friction = s.contact_friction
+                space.add(shape)
+                self._bodies.append(None)
+                self._joints.append(None)
+                self._shapes.append(shape)
+                continue
+            # Mass and moment set on the body, so its centre of gravity is exactly the
+            # origin of its frame: the friction pivot then acts on linear velocity only.
+            mass = s.density * obstacle.area
+            body = pymunk.Body(mass, pymunk.moment_for_poly(mass, list(local)))
+            shape = pymunk.Poly(body, list(local))
+            shape.friction = s.contact_friction
+            shape.collision_type = _OBJ
+            body.position = obstacle.centroid
+            space.add(body, shape)
+            pivot = pymunk.PivotJoint(static, body, (0, 0), (0, 0))
+            pivot.max_bias = 0.0
+            pivot.max_force = s.floor_friction * mass * s.gravity
+            gear = pymunk.GearJoint(static, body, 0.0, 1.0)
+            gear.max_bias = 0.0
+            gear.max_force = s.floor_friction * mass * s.gravity * _mean_radius(local)
+            space.add(pivot, gear)
+            self._bodies.append(body)
+            self._joints.append((pivot, gear))
+            self._shapes.append(shape)
+            self._shape_index[id(shape)] = i
+        lib.cpSpaceSetCurrentTimeStep(space._space, s.dt)
+        self._pusher = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        p = scenario.pusher
+        self._pusher_shape = pymunk.Poly.create_box(self._pusher, (p.depth, p.width))
+        self._pusher_shape.collision_type = _PUSHER
+        self._pusher_shape.friction = s.contact_friction
+        self._park = (x0 - 100.0, y0 - 100.0)
+        self._pusher.position = self._park
+        space.add(self._pusher, self._pusher_shape)
+        self._dynamic_shapes = [sh._shape for sh, b in zip(self._shapes, self._bodies, strict=True) if b]
+        self._dynamic_shapes.append(self._pusher_shape._shape)
+        self._types = [sh.collision_type for sh in self._shapes]
+        self._radius = [
+            max(math.hypot(x, y) for x, y in o.local_vertices) for o in scenario.obstacles
+        ]
+        self._geo_state: WorldState | None = None
+        self._geo: tuple[list[tuple[Point, ...]], list[bool]] = ([], [])
+        self._pushed = -1
+        self._region: BaseGeometry | None = None
+        self._region_shapes: list[pymunk.Poly] = []
+        self._install_handlers()
+        self._reset_filters()
+        self._poses: list[Pose] = list(scenario.initial_state().poses)
+        self._dirty: set[int] = set()
+        self._live_arbiters = True
+        self.steps_taken = 0
+        """Steps of the last push (pushing and settling), for benchmarks."""
+
+    # ------------------------------------------------------------------ handlers
+
+    def _install_handlers(self) -> None:
+        on = self.space.on_collision
+        for t in (_OBJ, _PUSHED):
+            on(t, _IMMOVABLE, begin=self._on_wall_begin, separate=self._on_separate)
+        for t in (_OBJ_REST, _PUSHED_REST):
+            on(t, _IMMOVABLE, begin=self._on_begin, post_solve=self._on_wall_solve,
+               separate=self._on_separate)
+        for a in (_PUSHED, _PUSHED_REST):
+            for b in (_OBJ, _OBJ_REST):
+                on(a, b, begin=self._on_touch_begin, post_solve=self._on_pushed_solve,
+                   separate=self._on_separate)
+            on(a, _REGION, begin=self._on_region_begin, separate=self._on_region_separate)
+        for a in (_OBJ, _OBJ_REST):
+            for b in (_OBJ, _OBJ_REST):
+                on(a, b, begin=self._on_touch_begin, separate=self._on_separate)
+        for t in _OBJECT_TYPES:
+            on(_PUSHER, t, begin=self._on_touch_begin, separate=self._on_separate)
+
+    def _index(self, shape: pymunk.Shape) -> int | None:
+        return self._shape_index.get(id(shape))
+
+    def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        self._live_arbiters = True
+
+    def _on_separate(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        self._last_separate = self.steps_taken
+
+    def _on_wall_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        self._live_arbiters = True
+        self._hit_wall = True  # Sec. IV-B: push termination (1)
+
+    def _on_wall_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        if arbiter.total_impulse.length > _IMPULSE_EPS:
+            self._hit_wall = True  # termination (1) for an object that rested against a wall
+
+    def _on_touch_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        self._live_arbiters = True
+        for shape in arbiter.shapes:
+            i = self._index(shape)
+            if i is not None:
+                self._touched.add(i)
+
+    def _on_pushed_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        if self._first_blocker is None and arbiter.total_impulse.length > _IMPULSE_EPS:
+            for shape in arbiter.shapes:
+                other = self._index(shape)
+                if other is not None and other != self._pushed and not self._hit_wall:
+                    self._first_blocker = other
+
+    def _on_region_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        self._live_arbiters = True
+        self._region_contacts += 1
+
+    def _on_region_separate(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        self._last_separate = self.steps_taken
+        self._region_contacts -= 1
+
+    # ------------------------------------------------------------------ state
+
+    def state(self) -> WorldState:
+        """The poses now in the space."""
+        return WorldState(tuple(self._poses))
+
+    def restore(self, state: WorldState) -> None:
+        """Put ``state`` into the live space in place: poses set, velocities zeroed.
+
+        Clears chipmunk's hidden solver state for the bodies that moved in the last push —
+        cached contacts (one contact-free step with persistence 1), the friction joints'
+        accumulated impulses (re-initialised) and the bias velocities — so that a push's
+        outcome depends on its inputs only.
+        """
+        space = self.space
+        dirty = self._dirty
+        if self._live_arbiters:
+            for sh in self._dynamic_shapes:
+                lib.cpShapeSetFilter(sh, _NO_HIT)
+            space.collision_persistence = 1
+            space.step(self.settings.dt)
+            space.collision_persistence = self._persistence
+            self._reset_filters()
+            self._live_arbiters = False
+        static = space.static_body._body
+        cspace = space._space
+        for i in dirty:
+            body = self._bodies[i]
+            joints = self._joints[i]
+            if body is None or joints is None:
+                continue
+            pivot, gear = joints
+            for c, init in ((pivot._constraint, 0), (gear._constraint, 1)):
+                force = lib.cpConstraintGetMaxForce(c)
+                data = lib.cpConstraintGetUserData(c)
+                lib.cpSpaceRemoveConstraint(cspace, c)
+                if init == 0:
+                    lib.cpPivotJointInit(ffi.cast("cpPivotJoint *", c), static, body._body,
+                                         (0.0, 0.0), (0.0, 0.0))
+                else:
+                    lib.cpGearJointInit(ffi.cast("cpGearJoint *", c), static, body._body, 0.0, 1.0)
+                lib.cpConstraintSetMaxForce(c, force)
+                lib.cpConstraintSetMaxBias(c, 0.0)
+                lib.cpConstraintSetUserData(c, data)
+                lib.cpSpaceAddConstraint(cspace, c)
+        poses = self._poses
+        for i, target in enumerate(state.poses):
+            body = self._bodies[i]
+            if body is None or (poses[i] == target and i not in dirty):
+                continue
+            b = body._body
+            lib.cpBodyUpdatePosition(b, 0.0)  # clears the bias velocities
+            lib.cpBodySetVelocity(b, (0.0, 0.0))
+            lib.cpBodySetAngularVelocity(b, 0.0)
+            lib.cpBodySetAngle(b, target.theta)
+            lib.cpBodySetPosition(b, (target.x, target.y))
+            poses[i] = target
+        self._dirty = set()
+
+    def _reset_filters(self) -> None:
+        for sh in self._dynamic_shapes:
+            lib.cpShapeSetFilter(sh, _SOLID)
+        if self._pushed >= 0:
+            lib.cpShapeSetFilter(self._shapes[self._pushed]._shape, _TARGET)
+
+    # ------------------------------------------------------------------ region
+
+    def _set_region(self, region: BaseGeometry | None) -> None:
+        if region is self._region:
+            return
+        if self._region_shapes:
+            self.space.remove(*self._region_shapes)
+        self._region_shapes = []
+        self._region = region
+        if region is None:
+            return
+        static = self.space.static_body
+        for piece in convex_pieces(region):
+            shape = pymunk.Poly(static, piece)
+            shape.sensor = True
+            shape.collision_type = _REGION
+            shape.filter = _REGION_FILTER
+            self._region_shapes.append(shape)
+        self.space.add(*self._region_shapes)
+
+    # ------------------------------------------------------------------ the push
+
+    def simulate_push(
+        self, state: WorldState, push: Push, region: BaseGeometry | None = None
+    ) -> PushOutcome:
+        """Simulate the linear push ``push`` from ``state`` (paper Sec. III, IV-B, V).
+
+        ``region`` is the region to clear (the footprint, or for Level 2 the region the
+        Level-1 object would sweep); without it, the push runs to the distance cap
+        (``push.max_distance`` or the settings' ``max_distance``) or until rule (1).
+        """
+        s = self.settings
+        sc = self.scenario
+        try:
+            j = sc.index(push.object)
+        except KeyError:
+            raise ValueError(f"push: object: no object named {push.object!r} in {sc.name!r}") from None
+        cap = s.max_distance if push.max_distance is None else push.max_distance
+        if not (cap > 0 and math.isfinite(cap)):
+            raise ValueError(f"push: distance: must be positive and finite, got {cap!r}")
+        if not math.isfinite(push.angle):
+            raise ValueError(f"push: angle: must be finite, got {push.angle!r}")
+        self.steps_taken = 0
+        if not self._movable[j]:
+            return PushOutcome(push, "infeasible", 0.0, state, None, ())
+        polys, resting = self._geometry(state)
+        if region is not None and not _overlaps(polys[j], region):
+            return PushOutcome(push, "cleared", 0.0, state, None, ())
+
+        # Sec. V: place O_g at the centre of mass of O_j oriented φ, back off along φ − π.
+        phi = push.angle
+        com = state.poses[j]
+        pusher_len, pusher_wid = sc.pusher.depth, sc.pusher.width
+        back = backoff_distance(polys[j], (com.x, com.y), phi, pusher_len, pusher_wid)
+        back += s.backoff_gap
+        ux, uy = math.cos(phi), math.sin(phi)
+        start = Pose(com.x - ux * back, com.y - uy * back, phi)
+        pusher_poly = rectangle(start, pusher_len, pusher_wid)
+        x0, y0, x1, y1 = sc.room
+        reach = 0.5 * math.hypot(pusher_len, pusher_wid)
+        if not all(x0 <= x <= x1 and y0 <= y <= y1 for x, y in pusher_poly) or any(
+            k != j
+            and math.hypot(p.x - start.x, p.y - start.y) < reach + self._radius[k]
+            and polygons_overlap(pusher_poly, polys[k])
+            for k, p in enumerate(state.poses)
+        ):
+            return PushOutcome(push, "infeasible", 0.0, state, None, ())
+
+        self.restore(state)
+        self._set_region(region)
+        self._prepare_types(j, resting)
+        self._hit_wall = False
+        self._first_blocker: int | None = None
+        self._touched: set[int] = {j}
+        self._region_contacts = 0
+        self._last_separate = -(10**9)
+
+        space = self.space
+        pusher = self._pusher
+        pusher.angle = phi
+        pusher.position = (start.x, start.y)
+        pusher.velocity = (ux * s.speed, uy * s.speed)
+        step_len = s.speed * s.dt
+        n_max = max(1, math.ceil(cap / step_len - 1e-9))
+        frames: list[Frame] = [self._frame(0.0, start)]
+        status: PushStatus = "capped"
+        n = 0
+        while n < n_max:
+            space.step(s.dt)
+            n += 1
+            if self._hit_wall:
+                status = "blocked"  # Sec. IV-B: termination (1)
+                break
+            if region is not None and self._region_contacts <= 0:
+                status = "cleared"  # Sec. IV-B: termination (2), O_j ∩ footprint = ∅
+                break
+            if n % s.frame_every == 0:
+                d = n * step_len
+                frames.append(self._frame(n * s.dt, Pose(start.x + ux * d, start.y + uy * d, phi)))
+        distance = min(cap, n * step_len)
+        end_pusher = Pose(start.x + ux * distance, start.y + uy * distance, phi)
+        frames.append(self._frame(n * s.dt, end_pusher))
+
+        # Withdraw the pusher and let every body come to rest (the paper's condition 3).
+        pusher.velocity = (0.0, 0.0)
+        pusher.position = self._park
+        settled = 0
+        touched_bodies = [self._bodies[i] for i in sorted(self._touched)]
+        while settled < s.settle_steps:
+            space.step(s.dt)
+            settled += 1
+            if settled >= self._persistence and all(
+                b is None or (b.velocity.length < s.still_speed
+                              and abs(b.angular_velocity) < s.still_speed)
+                for b in touched_bodies
+            ):
+                break
+        self.steps_taken = n + settled
+        if self.steps_taken - self._last_separate < self._persistence:
+            self._live_arbiters = True
+
+        poses = self._poses
+        moved = []
+        for i in sorted(self._touched):
+            body = self._bodies[i]
+            if body is None:
+                continue
+            p = lib.cpBodyGetPosition(body._body)
+            new = Pose(p.x, p.y, lib.cpBodyGetAngle(body._body))
+            if new != state.poses[i]:
+                moved.append(sc.obstacles[i].name)
+            poses[i] = new
+        self._dirty = set(self._touched)
+        frames.append(self._frame(self.steps_taken * s.dt, None))
+        blocking: str | None = None
+        if self._first_blocker is not None:
+            blocking = sc.obstacles[self._first_blocker].name
+        elif status == "blocked":
+            blocking = "wall"
+        return PushOutcome(push, status, distance, WorldState(tuple(poses)), blocking,
+                           tuple(moved), tuple(frames))
+
+    def _frame(self, t: float, pusher: Pose | None) -> Frame:
+        out = []
+        for i in sorted(self._touched):
+            body = self._bodies[i]
+            if body is not None:
+                p = lib.cpBodyGetPosition(body._body)
+                out.append((self.scenario.obstacles[i].name,
+                            Pose(p.x, p.y, lib.cpBodyGetAngle(body._body))))
+        return Frame(t, pusher, tuple(out))
+
+    def _geometry(self, state: WorldState) -> tuple[list[tuple[Point, ...]], list[bool]]:
+        """Object polygons at ``state`` and which objects rest against a wall (cached)."""
+        if state is self._geo_state:
+            return self._geo
+        sc = self.scenario
+        polys = sc.polygons(state)
+        x0, y0, x1, y1 = sc.room
+        fixed = [k for k, m in enumerate(self._movable) if not m]
+        resting = [
+            any(x - x0 < _REST_DIST or x1 - x < _REST_DIST or y - y0 < _REST_DIST
+                or y1 - y < _REST_DIST for x, y in poly)
+            or any(_near(poly, polys[k]) for k in fixed if k != i)
+            for i, poly in enumerate(polys)
+        ]
+        self._geo_state, self._geo = state, (polys, resting)
+        return self._geo
+
+    def _prepare_types(self, j: int, resting: Sequence[bool]) -> None:
+        """Collision types for this push: the pushed object, and objects resting on walls.
+
+        An object already touching a wall counts as colliding with it (rule 1) only once
+        the contact carries force, so a push never stops on a contact it did not make.
+        """
+        for i, shape in enumerate(self._shapes):
+            if not self._movable[i]:
+                continue
+            if i == j:
+                want = _PUSHED_REST if resting[i] else _PUSHED
+            else:
+                want = _OBJ_REST if resting[i] else _OBJ
+            if self._types[i] != want:
+                lib.cpShapeSetCollisionType(shape._shape, want)
+                lib.cpShapeSetFilter(shape._shape, _TARGET if i == j else _SOLID)
+                self._types[i] = want
+        self._pushed = j
+
+
+def _near(a: Sequence[Point], b: Sequence[Point]) -> bool:
+    return bool(shapely.Polygon(a).distance(shapely.Polygon(b)) < _REST_DIST)
+
+
+def _overlaps(vertices: Sequence[Point], region: BaseGeometry) -> bool:
+    poly = shapely.Polygon(vertices)
+    return bool(region.intersects(poly) and region.intersection(poly).area > AREA_EPS)
+
+
+def _mean_radius(local: Sequence[Point], n: int = 40) -> float:
+    """Mean distance of the polygon's area from its centroid: ∫r dA / A, on a fixed grid."""
+    xs = [p[0] for p in local]
+    ys = [p[1] for p in local]
+    poly = shapely.Polygon(local)
+    total = 0.0
+    count = 0
+    for a in range(n):
+        for b in range(n):
+            x = min(xs) + (a + 0.5) * (max(xs) - min(xs)) / n
+            y = min(ys) + (b + 0.5) * (max(ys) - min(ys)) / n
+            if poly.contains(shapely.Point(x, y)):
+                total += math.hypot(x, y)
+                count += 1
+    return total / count if count else 0.0
+
+
+def backoff_distance(
+    vertices: Sequence[Point], com: Point, angle: float, depth: float, width: float
+) -> float:
+    """How far the pusher, centred at ``com`` and oriented ``angle``, must move along
+    ``angle − π`` to stop overlapping the convex polygon (paper Sec. V).
+
+    Exact, by the separating-axis theorem: along each axis the overlap holds for an
+    interval of back-off distances; the pusher is clear once one axis separates.
+    """
+    ux, uy = math.cos(angle), math.sin(angle)
+    pusher = rectangle(Pose(com[0], com[1], angle), depth, width)
+    axes = [(ux, uy), (-uy, ux)]
+    n = len(vertices)
+    for i in range(n):
+        (xa, ya), (xb, yb) = vertices[i], vertices[(i + 1) % n]
+        nx, ny = yb - ya, xa - xb
+        norm = math.hypot(nx, ny)
+        axes.append((nx / norm, ny / norm))
+    best = math.inf
+    for nx, ny in axes:
+        k = ux * nx + uy * ny
+        if abs(k) < 1e-12:
+            continue
+        pa = [x * nx + y * ny for x, y in pusher]
+        pb = [x * nx + y * ny for x, y in vertices]
+        # Moving back by t shifts the pusher's interval by -t·k.
+        t1 = (max(pa) - min(pb)) / k
+        t2 = (min(pa) - max(pb)) / k
+        best = min(best, max(t1, t2))
+    return max(0.0, best)
+
+
+def convex_pieces(region: BaseGeometry) -> list[list[Point]]:
+    """Split a region into convex polygons (itself if convex, else triangles)."""
+    geoms = getattr(region, "geoms", [region])
+    pieces: list[list[Point]] = []
+    for g in geoms:
+        if g.is_empty or g.area <= 0:
+            continue
+        if abs(g.convex_hull.area - g.area) <= 1e-9 * max(1.0, g.area):
+            pieces.append([(float(x), float(y)) for x, y in list(g.convex_hull.exterior.coords)[:-1]])
+            continue
+        tris = shapely.constrained_delaunay_triangles(g)
+        for t in tris.geoms:
+            if t.area > 1e-12:
+                pieces.append([(float(x), float(y)) for x, y in list(t.exterior.coords)[:-1]])
+    return pieces
+
+
+__all__ = ["PhysicsSettings", "World", "backoff_distance", "convex_pieces", "place_points"]

@@ -1,0 +1,214 @@
+"""Scenarios: the paper's experiment room and small teaching scenes.
+
+:func:`paper_room` builds the room of the paper's experiments (Sec. V) as design §1
+decides: a 19 × 38 cm room (x is the 19 cm travel axis), 20 squares of side
+``√(c·A/20)`` for clutter ``c``, either on a 4 (x) × 5 (y) grid (``layout="grid"``) or
+scattered at random without overlaps (``layout="scatter"``); start and goal poses drawn in
+the first and last 2 cm of x (Sec. III).
+
+:func:`fig3_scene` and :func:`fig4_scene` mirror the paper's Figs. 3 and 4: two objects on
+the straight path, each cleared by one Level-1 push; and one object that cannot leave the
+path until a second object has been moved (a Level-2 plan).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+
+from .geometry import CollisionChecker
+from .model import Obstacle, Point, Pose, Room, Scenario, ScenarioError, rectangle
+
+PAPER_CLUTTER = (0.18, 0.37, 0.43, 0.49, 0.56)
+PAPER_ROOM: Room = (0.0, 0.0, 19.0, 38.0)
+ZONE = 2.0  # start/goal zones: the first and last 2 cm of x (Sec. III)
+GAP = 0.02  # smallest gap between objects, and between objects and walls (cm)
+
+Layout = Literal["grid", "scatter"]
+
+
+def square_side(clutter: float, n_objects: int = 20, room: Room = PAPER_ROOM) -> float:
+    """Side of each of ``n_objects`` equal squares covering ``clutter`` of the room."""
+    x0, y0, x1, y1 = room
+    return math.sqrt(clutter * (x1 - x0) * (y1 - y0) / n_objects)
+
+
+def paper_room(
+    clutter: float = 0.37,
+    seed: int = 0,
+    *,
+    layout: Layout = "grid",
+    jitter: tuple[float, float] = (1.0, 0.0),
+    rotation: float = 0.0,
+    name: str | None = None,
+) -> Scenario:
+    """The paper's experiment room (Sec. V) at ``clutter`` (object area / room area).
+
+    Parameters
+    ----------
+    clutter
+        Fraction of the room covered by the 20 squares, in (0, 0.6].
+    seed
+        Seeds every random choice (jitter, rotation, scatter, start and goal).
+    layout
+        ``"grid"``: one square per cell of a 4 (x) × 5 (y) grid, offset inside its cell by
+        ``jitter`` (fractions of the cell's slack in x and y). ``"scatter"``: the grid
+        shaken at random (Monte-Carlo moves that keep every square inside the room and off
+        the others), so no straight band stays free.
+    rotation
+        Each square turns by a uniform angle in ``[-rotation, rotation]`` (rad).
+
+    Examples
+    --------
+    >>> scene = paper_room(0.37, seed=1)
+    >>> len(scene.obstacles), round(scene.clutter, 3)
+    (20, 0.37)
+    """
+    if not 0.0 < clutter <= 0.6:
+        raise ScenarioError("paper_room", "clutter", f"must be in (0, 0.6], got {clutter!r}")
+    if layout not in ("grid", "scatter"):
+        raise ScenarioError("paper_room", "layout", f"must be 'grid' or 'scatter', got {layout!r}")
+    if not all(0.0 <= j <= 1.0 for j in jitter):
+        raise ScenarioError("paper_room", "jitter", f"fractions must be in [0, 1], got {jitter!r}")
+    if not 0.0 <= rotation <= math.pi:
+        raise ScenarioError("paper_room", "rotation", f"must be in [0, π], got {rotation!r}")
+    rng = np.random.default_rng(seed)
+    room = PAPER_ROOM
+    x0, y0, x1, y1 = room
+    side = square_side(clutter)
+    nx, ny = 4, 5
+    cw, ch = (x1 - x0) / nx, (y1 - y0) / ny
+    centers: list[list[float]] = []
+    angles: list[float] = []
+    for j in range(ny):
+        for i in range(nx):
+            ang = float(rng.uniform(-rotation, rotation)) if rotation else 0.0
+            ext = _half_extent(side, ang)
+            sx = max(0.0, cw / 2 - ext - GAP) * jitter[0]
+            sy = max(0.0, ch / 2 - ext - GAP) * jitter[1]
+            if ext + GAP > min(cw, ch) / 2:
+                ang, ext, sx, sy = 0.0, side / 2, 0.0, 0.0  # a turned square would leave its cell
+            cx = x0 + (i + 0.5) * cw + float(rng.uniform(-sx, sx))
+            cy = y0 + (j + 0.5) * ch + float(rng.uniform(-sy, sy))
+            centers.append([cx, cy])
+            angles.append(ang)
+    if layout == "scatter":
+        _scatter(centers, angles, side, room, rng)
+    obstacles = tuple(
+        Obstacle(f"o{k + 1}", rectangle(Pose(c[0], c[1], a), side, side))
+        for k, (c, a) in enumerate(zip(centers, angles, strict=True))
+    )
+    tag = name or f"paper_room-{layout}-c{round(clutter * 100)}-s{seed}"
+    probe = Scenario(tag, room, obstacles, Pose(0, 0), Pose(0, 0))
+    start = _sample_end_pose(probe, rng, x0, x0 + ZONE)
+    goal = _sample_end_pose(probe, rng, x1 - ZONE, x1)
+    return Scenario(tag, room, obstacles, start, goal)
+
+
+def _half_extent(side: float, angle: float) -> float:
+    return 0.5 * side * (abs(math.cos(angle)) + abs(math.sin(angle)))
+
+
+def _scatter(
+    centers: list[list[float]], angles: list[float], side: float, room: Room,
+    rng: np.random.Generator, sweeps: int = 150,
+) -> None:
+    """Shake the squares: random moves accepted when they keep clear of walls and others."""
+    x0, y0, x1, y1 = room
+    ext = [_half_extent(side, a) for a in angles]
+    polys = [rectangle(Pose(c[0], c[1], a), side, side) for c, a in zip(centers, angles, strict=True)]
+    n = len(centers)
+    step = 0.5 * (x1 - x0)
+    for sweep in range(sweeps):
+        scale = step * (1.0 - sweep / sweeps) + 0.05
+        for k in rng.permutation(n):
+            dx, dy = rng.uniform(-scale, scale, size=2)
+            cx, cy = centers[k][0] + dx, centers[k][1] + dy
+            e = ext[k] + GAP
+            if not (x0 + e <= cx <= x1 - e and y0 + e <= cy <= y1 - e):
+                continue
+            cand = rectangle(Pose(cx, cy, angles[k]), side + 2 * GAP, side + 2 * GAP)
+            if any(
+                abs(cx - centers[m][0]) < ext[k] + ext[m] + GAP
+                and abs(cy - centers[m][1]) < ext[k] + ext[m] + GAP
+                and _convex_overlap(cand, polys[m])
+                for m in range(n) if m != k
+            ):
+                continue
+            centers[k] = [float(cx), float(cy)]
+            polys[k] = rectangle(Pose(cx, cy, angles[k]), side, side)
+
+
+def _convex_overlap(a: tuple[Point, ...], b: tuple[Point, ...]) -> bool:
+    from .model import polygons_overlap
+
+    return polygons_overlap(a, b)
+
+
+def _sample_end_pose(
+    scene: Scenario, rng: np.random.Generator, xlo: float, xhi: float, n: int = 4000
+) -> Pose:
+    """A start or goal pose with x in [xlo, xhi], any y and θ, the body inside the room.
+
+    Prefers a pose whose full-size body touches no object; where none exists, one whose
+    centre is free (design §1).
+    """
+    x0, y0, x1, y1 = scene.room
+    q = np.column_stack([
+        rng.uniform(xlo, xhi, n), rng.uniform(y0, y1, n), rng.uniform(-math.pi, math.pi, n)
+    ])
+    checker = CollisionChecker(scene, scene.initial_state())
+    r = scene.robot
+    c, s = np.abs(np.cos(q[:, 2])), np.abs(np.sin(q[:, 2]))
+    ex = 0.5 * (r.length * c + r.width * s)
+    ey = 0.5 * (r.length * s + r.width * c)
+    fits = (q[:, 0] - ex >= x0) & (q[:, 0] + ex <= x1) & (q[:, 1] - ey >= y0) & (q[:, 1] + ey <= y1)
+    free = fits & ~checker.collides(q, r.length, r.width)
+    centre_free = fits & ~checker.collides(q, 0.0, 0.0)
+    for mask in (free, centre_free, fits):
+        idx = np.flatnonzero(mask)
+        if idx.size:
+            x, y, th = q[idx[0]]
+            return Pose(float(x), float(y), float(th))
+    raise ScenarioError(scene.name, "start/goal", "no pose in the zone fits the robot in the room")
+
+
+def _square(name: str, cx: float, cy: float, side: float, movable: bool = True) -> Obstacle:
+    return Obstacle(name, rectangle(Pose(cx, cy, 0.0), side, side), movable)
+
+
+def fig3_scene() -> Scenario:
+    """Two objects, o13 and o11, on the straight path; each leaves it with one push (Fig. 3).
+
+    >>> [o.name for o in fig3_scene().obstacles]
+    ['o11', 'o13', 'o12', 'o14']
+    """
+    room: Room = (0.0, 0.0, 19.0, 12.0)
+    obstacles = (
+        _square("o11", 12.5, 6.3, 2.5),
+        _square("o13", 6.0, 5.8, 2.5),
+        _square("o12", 3.0, 10.0, 2.5),
+        _square("o14", 15.5, 2.0, 2.5),
+    )
+    return Scenario("fig3", room, obstacles, Pose(1.5, 6.0, math.pi / 2), Pose(17.5, 6.0, math.pi / 2))
+
+
+def fig4_scene() -> Scenario:
+    """o13 lies on the path and cannot leave it until o14 is moved: a Level-2 plan (Fig. 4).
+
+    o13 sits under o14, which sits under the top wall, so every push of o13 that could take
+    it off the path is stopped when o14 hits the wall; pushing o14 aside first frees it.
+    """
+    room: Room = (0.0, 0.0, 19.0, 6.0)
+    obstacles = (
+        _square("o13", 9.5, 2.0, 2.5),
+        _square("o14", 9.5, 4.5, 2.5),
+        _square("o12", 4.0, 4.5, 2.5),
+        _square("o15", 15.0, 4.5, 2.5),
+    )
+    return Scenario("fig4", room, obstacles, Pose(1.5, 1.0, math.pi / 2), Pose(17.5, 1.0, math.pi / 2))
+
+
+TEACHING_SCENES = {"fig3": fig3_scene, "fig4": fig4_scene}
