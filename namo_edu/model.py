@@ -339,7 +339,10 @@ class _Reader:
     def number(self, value: Any, fld: str, *, positive: bool = False) -> float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.fail(fld, f"must be a number, got {_kind(value)}")
-        v = float(value)
+        try:
+            v = float(value)
+        except OverflowError:
+            raise self.fail(fld, "must be finite, got an integer too large for a float") from None
         if not math.isfinite(v):
             raise self.fail(fld, f"must be finite, got {value!r}")
         if positive and v <= 0:
@@ -378,6 +381,7 @@ def _kind(value: Any) -> str:
 
 
 def _join(fld: str, key: str) -> str:
+    key = key if key.isprintable() else repr(key)
     return f"{fld}.{key}" if fld else key
 
 
@@ -386,15 +390,16 @@ def parse_json_text(text: str, source: str, error: type[NamoError] = ScenarioErr
     if not text.strip():
         raise error(source, "", "file is empty (expected a JSON object)")
 
-    def _reject_constant(name: str) -> Any:
-        raise error(source, "", f"{name} is not allowed in these files (numbers must be finite)")
-
     try:
-        return json.loads(text, parse_constant=_reject_constant)
+        # NaN and Infinity parse to floats here; every reader rejects non-finite numbers
+        # with the name of the field that holds them.
+        return json.loads(text, parse_constant=float)
     except json.JSONDecodeError as exc:
         raise error(source, "", f"not valid JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}") from None
     except RecursionError:
         raise error(source, "", "not valid JSON: nested too deeply") from None
+    except ValueError as exc:  # e.g. integers too long to convert
+        raise error(source, "", f"not valid JSON: {exc}") from None
 
 
 def read_text(path: str | os.PathLike[str], error: type[NamoError] = ScenarioError) -> str:
@@ -552,6 +557,9 @@ def write_json_atomic(path: str | os.PathLike[str], data: Any) -> None:
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, target)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

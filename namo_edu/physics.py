@@ -27,7 +27,7 @@ clears exactly that state for the bodies that took part in the last push.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -62,7 +62,7 @@ _SOLID = ffi.new("cpShapeFilter *", (0, _CAT_SOLID, _ALL & ~_CAT_REGION))[0]
 _TARGET = ffi.new("cpShapeFilter *", (0, _CAT_SOLID | _CAT_TARGET, _ALL))[0]
 _REGION_FILTER = pymunk.ShapeFilter(categories=_CAT_REGION, mask=_CAT_TARGET)
 _IMPULSE_EPS = 1e-9  # a contact that transmits more than this (g·cm/s) is a collision
-_REST_DIST = 0.02  # an object this close to a wall at the start of a push rests against it
+_REST_DIST = 0.01  # an object this close to a wall at the start of a push rests against it
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,9 +83,11 @@ class PhysicsSettings:
     max_distance: float = 10.0
     settle_steps: int = 240
     still_speed: float = 1e-3
-    frame_every: int = 3
+    frame_every: int = 5
     backoff_gap: float = 1e-3
-    collision_slop: float = 0.005
+    collision_slop: float = 0.002
+    collision_bias: float = 0.5**60  # half of any overlap is pushed out per 1/60 s
+    max_penetration: float = 0.005  # settle until no contact is deeper than this
 
 
 class World:
@@ -105,9 +107,10 @@ class World:
         space = pymunk.Space()
         space.iterations = s.iterations
         space.collision_slop = s.collision_slop
+        space.collision_bias = s.collision_bias
         x0, y0, x1, y1 = scenario.room
         dim = max(1.0, math.sqrt(sum(o.area for o in scenario.obstacles) / max(1, len(scenario.obstacles))))
-        space.use_spatial_hash(dim, 1000)
+        space.use_spatial_hash(dim, 200)
         self.space = space
         self._persistence = space.collision_persistence
         static = space.static_body
@@ -166,8 +169,6 @@ class World:
         self._park = (x0 - 100.0, y0 - 100.0)
         self._pusher.position = self._park
         space.add(self._pusher, self._pusher_shape)
-        self._dynamic_shapes = [sh._shape for sh, b in zip(self._shapes, self._bodies, strict=True) if b]
-        self._dynamic_shapes.append(self._pusher_shape._shape)
         self._types = [sh.collision_type for sh in self._shapes]
         self._radius = [
             max(math.hypot(x, y) for x, y in o.local_vertices) for o in scenario.obstacles
@@ -179,9 +180,18 @@ class World:
         self._region_shapes: list[pymunk.Poly] = []
         self._install_handlers()
         self._reset_filters()
-        self._poses: list[Pose] = list(scenario.initial_state().poses)
-        self._dirty: set[int] = set()
-        self._live_arbiters = True
+        self._cspace = space._space
+        self._joint_ptrs = [self._joint_reinit(i) for i in range(len(self._bodies))]
+        self._body_ptrs = [b._body if b is not None else None for b in self._bodies]
+        # The pusher is index len(objects) in the dirty set: it is always flushed.
+        self._shape_ptrs = [sh._shape for sh in self._shapes] + [self._pusher_shape._shape]
+        self._body_ptrs.append(None)
+        self._joint_ptrs.append([])
+        self._base: WorldState | None = scenario.initial_state()
+        self._poses = list(self._base.poses)
+        self._zero = ffi.new("cpVect *", (0.0, 0.0))[0]
+        self._names = scenario.names
+        self._last: tuple[WorldState, list[int]] | None = None
         self.steps_taken = 0
         """Steps of the last push (pushing and settling), for benchmarks."""
 
@@ -190,32 +200,31 @@ class World:
     def _install_handlers(self) -> None:
         on = self.space.on_collision
         for t in (_OBJ, _PUSHED):
-            on(t, _IMMOVABLE, begin=self._on_wall_begin, separate=self._on_separate)
+            on(t, _IMMOVABLE, begin=self._on_wall_begin)
         for t in (_OBJ_REST, _PUSHED_REST):
-            on(t, _IMMOVABLE, begin=self._on_begin, post_solve=self._on_wall_solve,
-               separate=self._on_separate)
+            on(t, _IMMOVABLE, begin=self._on_rest_begin, post_solve=self._on_wall_solve)
         for a in (_PUSHED, _PUSHED_REST):
             for b in (_OBJ, _OBJ_REST):
-                on(a, b, begin=self._on_touch_begin, post_solve=self._on_pushed_solve,
-                   separate=self._on_separate)
+                on(a, b, begin=self._on_touch_begin, post_solve=self._on_pushed_solve)
             on(a, _REGION, begin=self._on_region_begin, separate=self._on_region_separate)
         for a in (_OBJ, _OBJ_REST):
             for b in (_OBJ, _OBJ_REST):
-                on(a, b, begin=self._on_touch_begin, separate=self._on_separate)
+                on(a, b, begin=self._on_touch_begin)
         for t in _OBJECT_TYPES:
-            on(_PUSHER, t, begin=self._on_touch_begin, separate=self._on_separate)
+            on(_PUSHER, t, begin=self._on_touch_begin)
 
     def _index(self, shape: pymunk.Shape) -> int | None:
         return self._shape_index.get(id(shape))
 
-    def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-        self._live_arbiters = True
-
-    def _on_separate(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-        self._last_separate = self.steps_taken
+    def _on_rest_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        slop = self.settings.collision_slop
+        if any(-p.distance > slop for p in arbiter.contact_point_set.points):
+            for shape in arbiter.shapes:  # it will be pushed out: track it
+                i = self._index(shape)
+                if i is not None:
+                    self._touched.add(i)
 
     def _on_wall_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-        self._live_arbiters = True
         self._hit_wall = True  # Sec. IV-B: push termination (1)
 
     def _on_wall_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
@@ -223,25 +232,24 @@ class World:
             self._hit_wall = True  # termination (1) for an object that rested against a wall
 
     def _on_touch_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-        self._live_arbiters = True
         for shape in arbiter.shapes:
             i = self._index(shape)
             if i is not None:
                 self._touched.add(i)
 
     def _on_pushed_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-        if self._first_blocker is None and arbiter.total_impulse.length > _IMPULSE_EPS:
+        if self._first_blocker is not None or self._hit_wall:
+            return
+        if arbiter.total_impulse.length > _IMPULSE_EPS:
             for shape in arbiter.shapes:
                 other = self._index(shape)
                 if other is not None and other != self._pushed and not self._hit_wall:
                     self._first_blocker = other
 
     def _on_region_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-        self._live_arbiters = True
         self._region_contacts += 1
 
     def _on_region_separate(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
-        self._last_separate = self.steps_taken
         self._region_contacts -= 1
 
     # ------------------------------------------------------------------ state
@@ -253,61 +261,99 @@ class World:
     def restore(self, state: WorldState) -> None:
         """Put ``state`` into the live space in place: poses set, velocities zeroed.
 
-        Clears chipmunk's hidden solver state for the bodies that moved in the last push —
-        cached contacts (one contact-free step with persistence 1), the friction joints'
-        accumulated impulses (re-initialised) and the bias velocities — so that a push's
-        outcome depends on its inputs only.
+        Only the bodies whose pose differs are touched. The space is always canonical
+        between pushes (see :meth:`_clean_up`), so setting poses is all it takes for a push
+        to depend on its inputs only.
         """
-        space = self.space
-        dirty = self._dirty
-        if self._live_arbiters:
-            for sh in self._dynamic_shapes:
-                lib.cpShapeSetFilter(sh, _NO_HIT)
-            space.collision_persistence = 1
-            space.step(self.settings.dt)
-            space.collision_persistence = self._persistence
-            self._reset_filters()
-            self._live_arbiters = False
-        static = space.static_body._body
-        cspace = space._space
-        for i in dirty:
-            body = self._bodies[i]
-            joints = self._joints[i]
-            if body is None or joints is None:
-                continue
-            pivot, gear = joints
-            for c, init in ((pivot._constraint, 0), (gear._constraint, 1)):
-                force = lib.cpConstraintGetMaxForce(c)
-                data = lib.cpConstraintGetUserData(c)
-                lib.cpSpaceRemoveConstraint(cspace, c)
-                if init == 0:
-                    lib.cpPivotJointInit(ffi.cast("cpPivotJoint *", c), static, body._body,
-                                         (0.0, 0.0), (0.0, 0.0))
-                else:
-                    lib.cpGearJointInit(ffi.cast("cpGearJoint *", c), static, body._body, 0.0, 1.0)
-                lib.cpConstraintSetMaxForce(c, force)
-                lib.cpConstraintSetMaxBias(c, 0.0)
-                lib.cpConstraintSetUserData(c, data)
-                lib.cpSpaceAddConstraint(cspace, c)
+        if state is self._base:
+            return
         poses = self._poses
-        for i, target in enumerate(state.poses):
-            body = self._bodies[i]
-            if body is None or (poses[i] == target and i not in dirty):
+        targets = state.poses
+        if self._last is not None and state is self._last[0]:
+            changed: Iterable[int] = self._last[1]
+        else:
+            changed = [i for i, t in enumerate(targets) if poses[i] is not t and poses[i] != t]
+        set_v, set_w = lib.cpBodySetVelocity, lib.cpBodySetAngularVelocity
+        set_a, set_p = lib.cpBodySetAngle, lib.cpBodySetPosition
+        zero = self._zero
+        for i in changed:
+            b = self._body_ptrs[i]
+            if b is None:
                 continue
-            b = body._body
-            lib.cpBodyUpdatePosition(b, 0.0)  # clears the bias velocities
-            lib.cpBodySetVelocity(b, (0.0, 0.0))
-            lib.cpBodySetAngularVelocity(b, 0.0)
-            lib.cpBodySetAngle(b, target.theta)
-            lib.cpBodySetPosition(b, (target.x, target.y))
+            target = targets[i]
+            set_v(b, zero)
+            set_w(b, 0.0)
+            set_a(b, target.theta)
+            set_p(b, (target.x, target.y))
             poses[i] = target
-        self._dirty = set()
+        self._base = state
+        self._last = None
+
+    def _clean_up(self, touched: Sequence[int]) -> None:
+        """Leave the space canonical after a push: no hidden solver state anywhere.
+
+        Chipmunk keeps state between steps that poses do not show: cached contacts with
+        their accumulated impulses, the joints' accumulated impulses, bias velocities.
+        Every cached contact involves a body the push touched (or the pusher), so one step
+        in which those touch nothing (collision persistence 1) drops them all; their
+        friction joints are re-initialised; their velocities and bias velocities zeroed;
+        and they are put back at their settled poses.
+        """
+        cs = self._cspace
+        flushed = [self._shape_ptrs[i] for i in touched]
+        flushed.append(self._pusher_shape._shape)
+        set_filter = lib.cpShapeSetFilter
+        for sh in flushed:
+            set_filter(sh, _NO_HIT)
+        lib.cpSpaceSetCollisionPersistence(cs, 1)
+        lib.cpSpaceSetIterations(cs, 1)  # the dynamics of this step are thrown away
+        lib.cpSpaceStep(cs, self.settings.dt)
+        lib.cpSpaceSetIterations(cs, self.settings.iterations)
+        lib.cpSpaceSetCollisionPersistence(cs, self._persistence)
+        for sh in flushed:
+            set_filter(sh, _SOLID)
+        if self._pushed >= 0:
+            set_filter(self._shape_ptrs[self._pushed], _TARGET)
+        remove, add = lib.cpSpaceRemoveConstraint, lib.cpSpaceAddConstraint
+        set_force, set_bias = lib.cpConstraintSetMaxForce, lib.cpConstraintSetMaxBias
+        zero = self._zero
+        for i in touched:
+            for c, init, args, force in self._joint_ptrs[i]:
+                remove(cs, c)
+                init(*args)  # a fresh joint: no accumulated impulse
+                set_force(c, force)
+                set_bias(c, 0.0)
+                add(cs, c)
+            b = self._body_ptrs[i]
+            if b is None:
+                continue
+            pose = self._poses[i]
+            lib.cpBodyUpdatePosition(b, 0.0)  # clears the bias velocities
+            lib.cpBodySetVelocity(b, zero)
+            lib.cpBodySetAngularVelocity(b, 0.0)
+            lib.cpBodySetAngle(b, pose.theta)
+            lib.cpBodySetPosition(b, (pose.x, pose.y))
+
+    def _joint_reinit(self, i: int) -> list[tuple[Any, Any, tuple[Any, ...], float]]:
+        """(constraint, initialiser, its arguments, max force) for body i's friction joints."""
+        body, joints = self._bodies[i], self._joints[i]
+        if body is None or joints is None:
+            return []
+        static, b = self.space.static_body._body, body._body
+        zero = ffi.new("cpVect *", (0.0, 0.0))[0]
+        pivot, gear = joints
+        return [
+            (pivot._constraint, lib.cpPivotJointInit,
+             (ffi.cast("cpPivotJoint *", pivot._constraint), static, b, zero, zero), pivot.max_force),
+            (gear._constraint, lib.cpGearJointInit,
+             (ffi.cast("cpGearJoint *", gear._constraint), static, b, 0.0, 1.0), gear.max_force),
+        ]
 
     def _reset_filters(self) -> None:
-        for sh in self._dynamic_shapes:
-            lib.cpShapeSetFilter(sh, _SOLID)
-        if self._pushed >= 0:
-            lib.cpShapeSetFilter(self._shapes[self._pushed]._shape, _TARGET)
+        for sh, body in zip(self._shapes, self._bodies, strict=True):
+            if body is not None:
+                lib.cpShapeSetFilter(sh._shape, _SOLID)
+        lib.cpShapeSetFilter(self._pusher_shape._shape, _SOLID)
 
     # ------------------------------------------------------------------ region
 
@@ -384,7 +430,6 @@ class World:
         self._first_blocker: int | None = None
         self._touched: set[int] = {j}
         self._region_contacts = 0
-        self._last_separate = -(10**9)
 
         space = self.space
         pusher = self._pusher
@@ -396,8 +441,9 @@ class World:
         frames: list[Frame] = [self._frame(0.0, start)]
         status: PushStatus = "capped"
         n = 0
+        cspace, dt = self._cspace, s.dt
         while n < n_max:
-            space.step(s.dt)
+            lib.cpSpaceStep(cspace, dt)  # Space.step without pymunk's add/remove queue
             n += 1
             if self._hit_wall:
                 status = "blocked"  # Sec. IV-B: termination (1)
@@ -418,47 +464,62 @@ class World:
         settled = 0
         touched_bodies = [self._bodies[i] for i in sorted(self._touched)]
         while settled < s.settle_steps:
-            space.step(s.dt)
+            lib.cpSpaceStep(cspace, dt)
             settled += 1
             if settled >= self._persistence and all(
                 b is None or (b.velocity.length < s.still_speed
                               and abs(b.angular_velocity) < s.still_speed)
                 for b in touched_bodies
-            ):
+            ) and self._max_penetration(touched_bodies) <= s.max_penetration:
                 break
         self.steps_taken = n + settled
-        if self.steps_taken - self._last_separate < self._persistence:
-            self._live_arbiters = True
 
         poses = self._poses
         moved = []
-        for i in sorted(self._touched):
-            body = self._bodies[i]
-            if body is None:
+        touched = sorted(self._touched)
+        for i in touched:
+            b = self._body_ptrs[i]
+            if b is None:
                 continue
-            p = lib.cpBodyGetPosition(body._body)
-            new = Pose(p.x, p.y, lib.cpBodyGetAngle(body._body))
+            p = lib.cpBodyGetPosition(b)
+            new = Pose(p.x, p.y, lib.cpBodyGetAngle(b))
             if new != state.poses[i]:
                 moved.append(sc.obstacles[i].name)
             poses[i] = new
-        self._dirty = set(self._touched)
+        self._clean_up(touched)
+        result = WorldState(tuple(poses))
+        self._base = result
+        self._last = (state, touched)
         frames.append(self._frame(self.steps_taken * s.dt, None))
         blocking: str | None = None
         if self._first_blocker is not None:
             blocking = sc.obstacles[self._first_blocker].name
         elif status == "blocked":
             blocking = "wall"
-        return PushOutcome(push, status, distance, WorldState(tuple(poses)), blocking,
-                           tuple(moved), tuple(frames))
+        return PushOutcome(push, status, distance, result, blocking, tuple(moved), tuple(frames))
+
+    @staticmethod
+    def _max_penetration(bodies: Sequence[pymunk.Body | None]) -> float:
+        deepest = [0.0]
+
+        def visit(arbiter: pymunk.Arbiter) -> None:
+            a = arbiter._arbiter
+            for k in range(lib.cpArbiterGetCount(a)):
+                deepest[0] = max(deepest[0], -lib.cpArbiterGetDepth(a, k))
+
+        for body in bodies:
+            if body is not None:
+                body.each_arbiter(visit)
+        return deepest[0]
 
     def _frame(self, t: float, pusher: Pose | None) -> Frame:
         out = []
+        get_p, get_a, names, ptrs = lib.cpBodyGetPosition, lib.cpBodyGetAngle, self._names, self._body_ptrs
         for i in sorted(self._touched):
-            body = self._bodies[i]
-            if body is not None:
-                p = lib.cpBodyGetPosition(body._body)
-                out.append((self.scenario.obstacles[i].name,
-                            Pose(p.x, p.y, lib.cpBodyGetAngle(body._body))))
+            b = ptrs[i]
+            if b is not None:
+                p = get_p(b)
+                out.append((names[i], Pose(p.x, p.y, get_a(b))))
         return Frame(t, pusher, tuple(out))
 
     def _geometry(self, state: WorldState) -> tuple[list[tuple[Point, ...]], list[bool]]:
@@ -534,7 +595,8 @@ def backoff_distance(
     interval of back-off distances; the pusher is clear once one axis separates.
     """
     ux, uy = math.cos(angle), math.sin(angle)
-    pusher = rectangle(Pose(com[0], com[1], angle), depth, width)
+    cx, cy = com
+    hd, hw = 0.5 * depth, 0.5 * width
     axes = [(ux, uy), (-uy, ux)]
     n = len(vertices)
     for i in range(n):
@@ -547,11 +609,13 @@ def backoff_distance(
         k = ux * nx + uy * ny
         if abs(k) < 1e-12:
             continue
-        pa = [x * nx + y * ny for x, y in pusher]
+        # The pusher's projection: centre ± half extents along its two axes.
+        c = cx * nx + cy * ny
+        e = hd * abs(k) + hw * abs(-uy * nx + ux * ny)
         pb = [x * nx + y * ny for x, y in vertices]
         # Moving back by t shifts the pusher's interval by -t·k.
-        t1 = (max(pa) - min(pb)) / k
-        t2 = (min(pa) - max(pb)) / k
+        t1 = (c + e - min(pb)) / k
+        t2 = (c - e - max(pb)) / k
         best = min(best, max(t1, t2))
     return max(0.0, best)
 

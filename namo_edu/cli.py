@@ -1,0 +1,280 @@
+"""The ``namo-edu`` command line (design §4.3).
+
+Exit codes: 0 success; 1 no plan found or validation failed; 2 bad input, with one line on
+stderr naming the file, the field and what is wrong — never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any, NoReturn
+
+from . import __version__
+from .model import (
+    NamoError,
+    Push,
+    PushOutcome,
+    Scenario,
+    WorldState,
+    load_scenario,
+    parse_json_text,
+    push_outcome_to_dict,
+    read_text,
+    save_scenario,
+    write_json_atomic,
+)
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class UsageError(NamoError):
+    """A bad command-line option."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:  # one line, exit 2
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _check_output(path: str, suffixes: Sequence[str] | None = None, option: str = "-o") -> Path:
+    out = Path(path)
+    if suffixes is not None and out.suffix.lower() not in suffixes:
+        raise UsageError(path, option, f"must end in {' or '.join(suffixes)}")
+    parent = out.parent if str(out.parent) else Path(".")
+    if not parent.is_dir():
+        raise UsageError(path, option, f"folder {str(parent)!r} does not exist")
+    if out.is_dir():
+        raise UsageError(path, option, "is a folder, not a file")
+    return out
+
+
+def _write_figure(fig: Any, out: Path) -> None:
+    from .viz import save_figure
+
+    try:
+        save_figure(fig, out)
+    except OSError as exc:
+        raise UsageError(str(out), "-o", f"cannot be written ({exc.strerror})") from None
+
+
+# ---------------------------------------------------------------------------- commands
+
+
+def cmd_scenario(args: argparse.Namespace) -> int:
+    from . import scenarios
+
+    out = _check_output(args.output, (".json",))
+    if args.scene:
+        scene = scenarios.TEACHING_SCENES[args.scene]()
+    else:
+        jitter = _floats(args.jitter, "--jitter", 2)
+        scene = scenarios.paper_room(
+            _clutter(args.clutter), args.seed, layout=args.layout,
+            jitter=(jitter[0], jitter[1]), rotation=args.rotation,
+        )
+    try:
+        save_scenario(scene, out)
+    except OSError as exc:
+        raise UsageError(str(out), "-o", f"cannot be written ({exc.strerror})") from None
+    print(f"wrote {out}: {scene.name}, {len(scene.obstacles)} objects, "
+          f"clutter {scene.clutter:.1%}")
+    return EXIT_OK
+
+
+def _simulate(scene: Scenario, obj: str, angle: float, distance: float | None) -> PushOutcome:
+    from .physics import World
+
+    if obj not in scene.names:
+        raise UsageError(
+            scene.name, "--object", f"no object named {obj!r} (objects: {', '.join(scene.names)})"
+        )
+    if not math.isfinite(angle):
+        raise UsageError(scene.name, "--angle", f"must be a finite number of radians, got {angle!r}")
+    if distance is not None and not (math.isfinite(distance) and distance > 0):
+        raise UsageError(scene.name, "--distance", f"must be a positive number of cm, got {distance!r}")
+    return World(scene).simulate_push(scene.initial_state(), Push(obj, angle, distance))
+
+
+def cmd_push(args: argparse.Namespace) -> int:
+    scene = load_scenario(args.scenario)
+    out = _check_output(args.output, (".json",))
+    outcome = _simulate(scene, args.object, args.angle, args.distance)
+    try:
+        write_json_atomic(out, push_outcome_to_dict(scene, outcome))
+    except OSError as exc:
+        raise UsageError(str(out), "-o", f"cannot be written ({exc.strerror})") from None
+    blocked = f", blocking {outcome.blocking}" if outcome.blocking else ""
+    print(f"wrote {out}: push {outcome.push.object} at {outcome.push.angle:.3f} rad: "
+          f"{outcome.status}, {outcome.distance:.2f} cm{blocked}")
+    return EXIT_OK
+
+
+def _read_push_file(path: str, scene: Scenario) -> tuple[str, float, float | None]:
+    data = parse_json_text(read_text(path, UsageError), path, UsageError)
+    if not isinstance(data, dict) or data.get("format") != "namo-edu/push@1":
+        raise UsageError(path, "format", "must be 'namo-edu/push@1' (a push file)")
+    obj, angle = data.get("object"), data.get("angle")
+    if not isinstance(obj, str) or obj not in scene.names:
+        raise UsageError(path, "object", f"names no object of scenario {scene.name!r}")
+    if isinstance(angle, bool) or not isinstance(angle, int | float) or not math.isfinite(angle):
+        raise UsageError(path, "angle", "must be a finite number")
+    if data.get("scenario") != scene.name:
+        raise UsageError(path, "scenario", f"is for {data.get('scenario')!r}, not {scene.name!r}")
+    dist = data.get("distance")
+    cap = float(dist) if data.get("status") == "done" and isinstance(dist, int | float) else None
+    return obj, float(angle), cap
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    scene = load_scenario(args.scenario)
+    out = _check_output(args.output, (".png", ".gif", ".svg", ".pdf"))
+    outcome = None
+    if args.push_file:
+        obj, angle, cap = _read_push_file(args.push_file, scene)
+        outcome = _simulate(scene, obj, angle, cap)
+    elif out.suffix.lower() == ".gif":
+        raise UsageError(str(out), "-o", "a GIF shows a push: give a push file (namo-edu push)")
+    start = scene.initial_state()
+    if out.suffix.lower() == ".gif":
+        assert outcome is not None
+        _write_gif(scene, start, outcome, out)
+    else:
+        from .viz import world_figure
+
+        fig = world_figure(scene, outcome.state if outcome else start, outcome=outcome,
+                           before=start if outcome else None, title=scene.name)
+        _write_figure(fig, out)
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
+def _write_gif(scene: Scenario, start: WorldState, outcome: PushOutcome, out: Path,
+               region: Any = None) -> None:
+    from .viz import save_push_gif
+
+    try:
+        save_push_gif(scene, start, outcome, out, region=region)
+    except OSError as exc:
+        raise UsageError(str(out), "-o", f"cannot be written ({exc.strerror})") from None
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    """Paper room at 37 % clutter: clear one object off a straight path with one push."""
+    from . import scenarios
+    from .geometry import overlapping, straight_path
+    from .physics import World
+    from .viz import world_figure
+
+    folder = Path(args.output)
+    if not folder.is_dir():
+        raise UsageError(str(folder), "-o", "folder does not exist")
+    scene = scenarios.paper_room(0.37, args.seed)
+    start = scene.initial_state()
+    x0, y0, x1, y1 = scene.room
+    # A straight path along x through the middle row of squares (design §1: x is travel).
+    row_y = y0 + 2.5 * (y1 - y0) / 5
+    region = straight_path(((x0 + x1) / 2, row_y), 0.0, scene.path)
+    on_path = overlapping(scene, start, region)
+    world = World(scene)
+    chosen = None
+    for name in on_path:
+        for k in range(24):  # the paper's 24 push directions, π/12 apart
+            outcome = world.simulate_push(start, Push(name, k * math.pi / 12), region)
+            if outcome.status == "cleared":
+                chosen = outcome
+                break
+        if chosen:
+            break
+    if chosen is None:
+        print("demo: no single push clears an object off this path", file=sys.stderr)
+        return EXIT_FAILED
+    png, gif = folder / "demo.png", folder / "demo.gif"
+    title = (f"{scene.name}: push {chosen.push.object} at "
+             f"{math.degrees(chosen.push.angle):.0f}° — {chosen.status}, {chosen.distance:.1f} cm")
+    _write_figure(world_figure(scene, chosen.state, outcome=chosen, before=start,
+                               region=region, title=title), png)
+    _write_gif(scene, start, chosen, gif, region)
+    left = overlapping(scene, chosen.state, region)
+    print(f"{scene.name}: {len(on_path)} objects on the straight path ({', '.join(on_path)}); "
+          f"pushing {chosen.push.object} at {math.degrees(chosen.push.angle):.0f}° cleared it "
+          f"after {chosen.distance:.2f} cm; {len(left)} left on the path")
+    print(f"wrote {png} and {gif}")
+    return EXIT_OK
+
+
+# ---------------------------------------------------------------------------- parsing
+
+
+def _clutter(value: float) -> float:
+    c = value / 100.0 if value > 1.0 else value
+    if not 0.0 < c <= 0.6:
+        raise UsageError("namo-edu scenario", "--clutter", f"must be in (0, 0.6] or (0, 60] %, got {value:g}")
+    return c
+
+
+def _floats(text: str, option: str, n: int) -> list[float]:
+    try:
+        vals = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise UsageError("namo-edu", option, f"must be {n} comma-separated numbers, got {text!r}") from None
+    if len(vals) != n:
+        raise UsageError("namo-edu", option, f"must be {n} comma-separated numbers, got {text!r}")
+    return vals
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="namo-edu", description="Joint path and push planning among movable obstacles.")
+    p.add_argument("--version", action="version", version=f"namo-edu {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    sc = sub.add_parser("scenario", help="write a paper room (or a teaching scene) as a scenario file")
+    sc.add_argument("--clutter", type=float, default=0.37, help="object area / room area (0.37 or 37)")
+    sc.add_argument("--seed", type=int, default=0)
+    sc.add_argument("--layout", choices=("grid", "scatter"), default="grid")
+    sc.add_argument("--jitter", default="1,0", help="x,y jitter as fractions of the cell slack")
+    sc.add_argument("--rotation", type=float, default=0.0, help="max random rotation (rad)")
+    sc.add_argument("--scene", choices=("fig3", "fig4"), help="a teaching scene instead")
+    sc.add_argument("-o", "--output", required=True)
+    sc.set_defaults(func=cmd_scenario)
+
+    pu = sub.add_parser("push", help="simulate one push and write a push file")
+    pu.add_argument("scenario")
+    pu.add_argument("--object", required=True)
+    pu.add_argument("--angle", type=float, required=True, help="push direction φ (rad)")
+    pu.add_argument("--distance", type=float, help="push distance cap (cm)")
+    pu.add_argument("-o", "--output", required=True)
+    pu.set_defaults(func=cmd_push)
+
+    sh = sub.add_parser("show", help="draw a scenario (PNG) or a push (PNG or GIF)")
+    sh.add_argument("scenario")
+    sh.add_argument("push_file", nargs="?", help="a push file from `namo-edu push`")
+    sh.add_argument("-o", "--output", required=True, help="picture.png or push.gif")
+    sh.set_defaults(func=cmd_show)
+
+    de = sub.add_parser("demo", help="the paper room at 37 %%: one push, as demo.png and demo.gif")
+    de.add_argument("-o", "--output", default=".", help="folder for demo.png and demo.gif")
+    de.add_argument("--seed", type=int, default=0)
+    de.set_defaults(func=cmd_demo)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    func: Callable[[argparse.Namespace], int] = args.func
+    try:
+        return func(args)
+    except NamoError as exc:
+        print(f"namo-edu {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print(f"namo-edu {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
