@@ -24,15 +24,17 @@ import time
 
 import numpy as np
 import pymunk
-from pymunk._chipmunk import lib
 import shapely
+from pymunk._chipmunk import lib
 
 from namo_edu import Push, scenarios
 from namo_edu.geometry import CollisionChecker, robot_body, room_polygon
 from namo_edu.physics import PhysicsSettings, World, _mean_radius
 
 
-def bare_space(scene: scenarios.Scenario, s: PhysicsSettings) -> tuple[pymunk.Space, list[pymunk.Body], pymunk.Body]:
+def bare_space(
+    scene: scenarios.Scenario, s: PhysicsSettings
+) -> tuple[pymunk.Space, list[pymunk.Body], pymunk.Body]:
     """The same physical world in plain pymunk: no handlers, no bookkeeping."""
     space = pymunk.Space()
     space.iterations = s.iterations

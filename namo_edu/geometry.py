@@ -124,6 +124,35 @@ def push_sweep(
     return swept_region([vertices, moved])
 
 
+def penetration_depth(a: Sequence[Point], b: Sequence[Point]) -> float:
+    """How deep two convex polygons overlap: their smallest overlap over all SAT axes.
+
+    Zero or less means they are disjoint or touching. The paper's end-state condition 1
+    (no objects intersect) is checked with this against a small tolerance, since a
+    simulated resting contact sits a hair inside (pymunk's collision slop).
+    """
+    best = math.inf
+    for poly in (a, b):
+        n = len(poly)
+        for i in range(n):
+            (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % n]
+            nx, ny = y1 - y0, x0 - x1
+            norm = math.hypot(nx, ny)
+            if norm == 0:
+                continue
+            nx, ny = nx / norm, ny / norm
+            pa = [x * nx + y * ny for x, y in a]
+            pb = [x * nx + y * ny for x, y in b]
+            best = min(best, min(max(pa), max(pb)) - max(min(pa), min(pb)))
+    return best
+
+
+def outside_distance(vertices: Sequence[Point], room: Room) -> float:
+    """How far the polygon reaches outside the room (0 if inside)."""
+    x0, y0, x1, y1 = room
+    return max([0.0] + [max(x0 - x, x - x1, y0 - y, y - y1) for x, y in vertices])
+
+
 def inside_room(vertices: Sequence[Point], room: Room, tol: float = 1e-9) -> bool:
     x0, y0, x1, y1 = room
     return all(x0 - tol <= x <= x1 + tol and y0 - tol <= y <= y1 + tol for x, y in vertices)
@@ -139,7 +168,7 @@ class CollisionChecker:
     >>> from namo_edu import scenarios
     >>> scene = scenarios.fig3_scene()
     >>> checker = CollisionChecker(scene, scene.initial_state())
-    >>> checker.collides(np.array([[1.5, 3.0, 0.0], [9.5, 6.0, 0.0]]), 1.0, 1.0).tolist()
+    >>> checker.collides(np.array([[1.5, 3.0, 0.0], [6.0, 6.0, 0.0]]), 1.0, 1.0).tolist()
     [False, True]
     """
 
@@ -182,7 +211,7 @@ class CollisionChecker:
         ey = hl * np.abs(s) + hw * np.abs(c)
         x0, y0, x1, y1 = self.room
         tol = self.tol
-        hit = (q[:, 0] - ex < x0 - tol) | (q[:, 0] + ex > x1 + tol)
+        hit: BoolArray = (q[:, 0] - ex < x0 - tol) | (q[:, 0] + ex > x1 + tol)
         hit |= (q[:, 1] - ey < y0 - tol) | (q[:, 1] + ey > y1 + tol)
         if self._verts.shape[0] == 0:
             return hit
@@ -210,4 +239,5 @@ class CollisionChecker:
                 | (centre_proj + ext <= self._nmin[m_idx] + tol)).any(axis=1)
         collide = np.zeros(q.shape[0], dtype=bool)
         np.logical_or.at(collide, n_idx, ~sep)
-        return hit | collide
+        hit |= collide
+        return hit

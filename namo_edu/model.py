@@ -395,7 +395,8 @@ def parse_json_text(text: str, source: str, error: type[NamoError] = ScenarioErr
         # with the name of the field that holds them.
         return json.loads(text, parse_constant=float)
     except json.JSONDecodeError as exc:
-        raise error(source, "", f"not valid JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}") from None
+        where = f"line {exc.lineno}, column {exc.colno}"
+        raise error(source, "", f"not valid JSON: {exc.msg} at {where}") from None
     except RecursionError:
         raise error(source, "", "not valid JSON: nested too deeply") from None
     except ValueError as exc:  # e.g. integers too long to convert

@@ -27,7 +27,7 @@ clears exactly that state for the bodies that took part in the last push.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -54,6 +54,9 @@ from .model import (
 # Collision types.
 _OBJ, _OBJ_REST, _PUSHED, _PUSHED_REST, _IMMOVABLE, _PUSHER, _REGION = range(1, 8)
 _OBJECT_TYPES = (_OBJ, _OBJ_REST, _PUSHED, _PUSHED_REST)
+_TYPE_FOR = {  # (is the pushed object, rests against a wall) -> collision type
+    (False, False): _OBJ, (False, True): _OBJ_REST, (True, False): _PUSHED, (True, True): _PUSHED_REST,
+}
 # Shape-filter categories.
 _CAT_SOLID, _CAT_TARGET, _CAT_REGION = 1, 2, 4
 _ALL = 0xFFFFFFFF
@@ -86,8 +89,9 @@ class PhysicsSettings:
     frame_every: int = 5
     backoff_gap: float = 1e-3
     collision_slop: float = 0.002
-    collision_bias: float = 0.5**60  # half of any overlap is pushed out per 1/60 s
-    max_penetration: float = 0.005  # settle until no contact is deeper than this
+    collision_bias: float = 0.3**60  # 70 % of any overlap is pushed out per 1/60 s
+    max_penetration: float = 0.0025  # settle until no contact is deeper than this
+    moved_tolerance: float = 1e-3  # an object counts as moved beyond this (cm, rad)
 
 
 class World:
@@ -96,9 +100,9 @@ class World:
     >>> from namo_edu import scenarios
     >>> scene = scenarios.fig3_scene()
     >>> world = World(scene)
-    >>> out = world.simulate_push(scene.initial_state(), Push("o13", math.pi / 2))
+    >>> out = world.simulate_push(scene.initial_state(), Push("o13", -math.pi / 2))
     >>> out.status, out.blocking, out.moved
-    ('capped', None, ('o13',))
+    ('blocked', 'wall', ('o13',))
     """
 
     def __init__(self, scenario: Scenario, settings: PhysicsSettings | None = None) -> None:
@@ -176,6 +180,10 @@ class World:
         self._geo_state: WorldState | None = None
         self._geo: tuple[list[tuple[Point, ...]], list[bool]] = ([], [])
         self._pushed = -1
+        self._hit_wall = False
+        self._first_blocker: int | None = None
+        self._touched: set[int] = set()
+        self._region_contacts = 0
         self._region: BaseGeometry | None = None
         self._region_shapes: list[pymunk.Poly] = []
         self._install_handlers()
@@ -427,11 +435,10 @@ class World:
         self._set_region(region)
         self._prepare_types(j, resting)
         self._hit_wall = False
-        self._first_blocker: int | None = None
-        self._touched: set[int] = {j}
+        self._first_blocker = None
+        self._touched = {j}
         self._region_contacts = 0
 
-        space = self.space
         pusher = self._pusher
         pusher.angle = phi
         pusher.position = (start.x, start.y)
@@ -483,7 +490,9 @@ class World:
                 continue
             p = lib.cpBodyGetPosition(b)
             new = Pose(p.x, p.y, lib.cpBodyGetAngle(b))
-            if new != state.poses[i]:
+            old = state.poses[i]
+            tol = s.moved_tolerance
+            if abs(new.x - old.x) > tol or abs(new.y - old.y) > tol or abs(new.theta - old.theta) > tol:
                 moved.append(sc.obstacles[i].name)
             poses[i] = new
         self._clean_up(touched)
@@ -548,10 +557,7 @@ class World:
         for i, shape in enumerate(self._shapes):
             if not self._movable[i]:
                 continue
-            if i == j:
-                want = _PUSHED_REST if resting[i] else _PUSHED
-            else:
-                want = _OBJ_REST if resting[i] else _OBJ
+            want = _TYPE_FOR[(i == j, resting[i])]
             if self._types[i] != want:
                 lib.cpShapeSetCollisionType(shape._shape, want)
                 lib.cpShapeSetFilter(shape._shape, _TARGET if i == j else _SOLID)

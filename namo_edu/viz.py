@@ -381,12 +381,13 @@ def draw_push(
 ) -> list[Artist]:
     """Draw one simulated push: what moved, where, and what stopped it.
 
-    Shows the world after the push (the pushed object emphasised), a dashed ghost of every
-    moved object at its pose before the push, each one's centroid trail through the
-    outcome's frames, an arrow for the push direction from the pushed object's starting
-    centroid, the pusher at its first pose (a small dark rectangle), and, when a movable
-    object blocked the push, that object outlined thick with "o14 blocked o13" (or
-    "wall blocked o13" when a wall or fixed object stopped it first).
+    Shows the world after the push (the pushed object emphasised), a dashed ghost of the
+    pushed object and of every other moved object at its pose before the push, each one's
+    centroid trail through the outcome's frames (no ghosts or trails for a push that never
+    ran, such as an infeasible one), an arrow for the push direction from the pushed
+    object's starting centroid, the pusher at its first pose (a small dark rectangle), and,
+    when a movable object blocked the push, that object outlined thick with
+    "o14 blocked o13" (or "wall blocked o13" when a wall or fixed object stopped it first).
 
     Parameters
     ----------

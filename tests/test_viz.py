@@ -153,6 +153,8 @@ def test_highlight_thickens_only_that_outline(scene: Scenario) -> None:
     assert one(marked, "object:o13").get_linewidth() == 3.0
     assert one(marked, "object:o11").get_linewidth() == 1.2
     assert one(marked, "label:o13").get_fontweight() == "bold"
+    assert one(marked, "object:o13").get_label() == "highlighted"
+    assert one(marked, "object:o11").get_label() == "movable object"  # not the thick one
 
 
 def test_highlight_of_an_unknown_object_is_an_error(scene: Scenario) -> None:
@@ -327,6 +329,21 @@ def test_draw_push_that_cleared_names_no_blocker(scene: Scenario, path_region) -
     assert by_gid(artists, "push-arrow")
 
 
+def test_draw_push_that_never_ran(scene: Scenario) -> None:
+    # o12 pushed down: the pusher would stand on o12's far side, past the top wall.
+    out = World(scene).simulate_push(scene.initial_state(), Push("o12", -math.pi / 2, 2.0))
+    assert (out.status, out.frames) == ("infeasible", ())
+    artists = viz.draw_push(scene, scene.initial_state(), out)
+    gids = {a.get_gid() for a in artists}
+    assert "push-arrow" in gids
+    assert not {g for g in gids if g.startswith(("ghost:", "trail:", "blocker:"))}
+    assert not gids & {"pusher", "blocking-text"}
+    fig = viz.world_figure(scene, outcome=out)
+    assert fig.axes[0].get_title() == (
+        "fig3: push o12 at -90° — infeasible: the pusher could not be placed"
+    )
+
+
 # ---------------------------------------------------------------------------- push_frames
 
 
@@ -443,7 +460,8 @@ def test_world_figure_with_a_push(
     assert ax.get_title() == "fig3: push o13 at 0° — blocked after 9.33 cm: o11 blocked o13"
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
     assert legend == [
-        "wall", "movable object", "start pose", "goal pose", "before the push", "trail",
+        "wall", "movable object", "highlighted", "start pose", "goal pose", "before the push",
+        "trail",
         "trail (pushed along)", "push o13 at 0°", "pusher", "blocking object", "footprint",
     ]
     assert "blocking-text" in {t.get_gid() for t in ax.texts}
