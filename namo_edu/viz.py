@@ -34,9 +34,7 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
-from collections.abc import Collection, Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Collection, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -48,6 +46,7 @@ from .model import (
     RobotSpec,
     Scenario,
     WorldState,
+    atomic_path,
     polygon_centroid,
     rectangle,
 )
@@ -559,21 +558,6 @@ def _distinct_frames(outcome: PushOutcome) -> list[int]:
 # ---------------------------------------------------------------------------- files
 
 
-@contextmanager
-def _atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
-    """A temporary path beside ``path`` (same suffix), moved onto ``path`` on success."""
-    target = Path(path)
-    parent = target.parent if str(target.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=parent)
-    os.close(fd)
-    try:
-        yield Path(tmp)
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> None:
     """Write ``fig`` to ``path`` atomically; the format follows the suffix (PNG if none).
 
@@ -585,7 +569,7 @@ def save_figure(fig: Figure, path: str | os.PathLike[str]) -> None:
     fmt = Path(path).suffix.lower().lstrip(".") or "png"
     if fmt not in fig.canvas.get_supported_filetypes():
         raise ValueError(f"{path}: matplotlib cannot write {fmt!r} files")
-    with _atomic_path(path) as tmp:
+    with atomic_path(path) as tmp:
         fig.savefig(tmp, format=fmt)
 
 
@@ -632,7 +616,7 @@ def save_push_gif(
     name, angle = outcome.push.object, _degrees(outcome.push.angle)
     states = push_frames(scenario, before, outcome)
     writer = PillowWriter(fps=fps)
-    with _atomic_path(path) as tmp:
+    with atomic_path(path) as tmp:
         # Not ``writer.saving``: it would write the file even when drawing failed.
         writer.setup(fig, str(tmp), dpi=100)
         for i in _distinct_frames(outcome):
