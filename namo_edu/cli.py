@@ -113,6 +113,56 @@ def cmd_push(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_plan(args: argparse.Namespace) -> int:
+    from .planners import PLANNERS, PlanError, plan, save_plan
+    from .push_search import SearchOptionError, SearchSettings
+
+    scene = load_scenario(args.scenario)
+    out = _check_output(args.output, (".json",))
+    trace_out = _check_output(args.trace, (".json",), "--trace") if args.trace else None
+    if args.planner not in PLANNERS:
+        raise PlanError(args.scenario, "--planner",
+                        f"unknown planner {args.planner!r} (known: {', '.join(PLANNERS)})")
+    settings = SearchSettings(
+        max_level=args.max_level, samples=args.samples, directions=args.directions,
+        pushes_per_object=args.pushes_per_object, time_limit=args.time_limit,
+        max_pushes=args.max_pushes, push_distance=args.push_distance,
+    )
+    try:
+        settings.check(args.scenario)
+    except SearchOptionError as exc:
+        raise UsageError(args.scenario, "--" + exc.field.replace("_", "-"), exc.problem) from None
+    result = plan(scene, args.planner, args.seed, settings)
+    try:
+        save_plan(result, out)
+        if trace_out is not None:
+            result.trace.save(trace_out)
+    except OSError as exc:
+        raise UsageError(str(out), "-o", f"cannot be written ({exc.strerror})") from None
+    st = result.stats
+    summary = (f"{len(result.pushes)} pushes, {st['pushes_simulated']} simulated, "
+               f"{st['nodes']} nodes, {st['time_s']:.2f} s")
+    if result.success:
+        print(f"wrote {out}: {args.planner} plan for {scene.name}: {summary}")
+        return EXIT_OK
+    print(f"wrote {out}: no plan for {scene.name}: {result.reason} ({summary})", file=sys.stderr)
+    return EXIT_FAILED
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    from .validate import load_plan, validate_plan
+
+    scene = load_scenario(args.scenario)
+    data = load_plan(args.plan, scene)
+    report = validate_plan(scene, data)
+    if report.ok:
+        print(f"{args.plan}: valid — " + "; ".join(report.checked))
+        return EXIT_OK
+    for line in report.problems:
+        print(f"{args.plan}: invalid: {line}")
+    return EXIT_FAILED
+
+
 def _read_push_file(path: str, scene: Scenario) -> tuple[str, float, float | None]:
     data = parse_json_text(read_text(path, UsageError), path, UsageError)
     if not isinstance(data, dict) or data.get("format") != "namo-edu/push@1":
@@ -248,6 +298,26 @@ def build_parser() -> argparse.ArgumentParser:
     pu.add_argument("--distance", type=float, help="push distance cap (cm)")
     pu.add_argument("-o", "--output", required=True)
     pu.set_defaults(func=cmd_push)
+
+    pl = sub.add_parser("plan", help="plan a path and its pushes; write a plan file")
+    pl.add_argument("scenario")
+    pl.add_argument("--planner", default="straight", help="straight (rrt and mincol: see issue 4)")
+    pl.add_argument("--seed", type=int, default=0)
+    pl.add_argument("-o", "--output", required=True)
+    pl.add_argument("--trace", help="also write the search trace (JSON)")
+    pl.add_argument("--time-limit", type=float, default=120.0, help="seconds (default 120)")
+    pl.add_argument("--max-level", type=int, default=3, help="L_max, the deepest level (default 3)")
+    pl.add_argument("--samples", type=int, default=20, help="footprint samples per IDBFS depth")
+    pl.add_argument("--directions", type=int, default=24, help="push directions (default 24)")
+    pl.add_argument("--pushes-per-object", type=int, help="k (default: objects on the path)")
+    pl.add_argument("--max-pushes", type=int, default=500_000, help="budget of simulated pushes")
+    pl.add_argument("--push-distance", type=float, default=10.0, help="cap of one push (cm)")
+    pl.set_defaults(func=cmd_plan)
+
+    va = sub.add_parser("validate", help="re-check a plan file independently")
+    va.add_argument("scenario")
+    va.add_argument("plan")
+    va.set_defaults(func=cmd_validate)
 
     sh = sub.add_parser("show", help="draw a scenario (PNG) or a push (PNG or GIF)")
     sh.add_argument("scenario")

@@ -28,6 +28,7 @@ from typing import Any, Literal
 
 SCENARIO_FORMAT = "namo-edu/scenario@1"
 PUSH_FORMAT = "namo-edu/push@1"
+PLAN_FORMAT = "namo-edu/plan@1"
 
 #: Overlap areas below this (cm²) count as touching, not overlapping.
 AREA_EPS = 1e-6

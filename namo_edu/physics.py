@@ -363,6 +363,30 @@ class World:
                 lib.cpShapeSetFilter(sh._shape, _SOLID)
         lib.cpShapeSetFilter(self._pusher_shape._shape, _SOLID)
 
+    def settle(self, state: WorldState, steps: int = 60) -> WorldState:
+        """Step ``state`` with no pusher for ``steps`` steps and return where bodies are.
+
+        A state that satisfies the paper's condition 3 (objects are stationary) comes back
+        unchanged up to the contact slop; the plan validator uses this.
+        """
+        self.restore(state)
+        for _ in range(steps):
+            lib.cpSpaceStep(self._cspace, self.settings.dt)
+        moved = []
+        for i, b in enumerate(self._body_ptrs[: len(self._shapes)]):
+            if b is None:
+                continue
+            p = lib.cpBodyGetPosition(b)
+            pose = Pose(p.x, p.y, lib.cpBodyGetAngle(b))
+            if pose != self._poses[i]:
+                moved.append(i)
+            self._poses[i] = pose
+        result = WorldState(tuple(self._poses))
+        self._clean_up(moved)
+        self._base = result
+        self._last = (state, moved)
+        return result
+
     # ------------------------------------------------------------------ region
 
     def _set_region(self, region: BaseGeometry | None) -> None:

@@ -182,33 +182,40 @@ def _square(name: str, cx: float, cy: float, side: float, movable: bool = True) 
 def fig3_scene() -> Scenario:
     """Two objects, o13 and o11, on the straight path; each leaves it with one push (Fig. 3).
 
+    o12 on the floor and o14 under the ceiling make every path that misses o13 and o11
+    run over an object that cannot be pushed off it (no room for the pusher behind it).
+
     >>> [o.name for o in fig3_scene().obstacles]
-    ['o11', 'o13', 'o12', 'o14']
+    ['o11', 'o12', 'o13', 'o14']
     """
-    room: Room = (0.0, 0.0, 19.0, 12.0)
+    room: Room = (0.0, 0.0, 19.0, 8.0)
     obstacles = (
-        _square("o11", 12.5, 6.3, 2.5),
-        _square("o13", 6.0, 5.8, 2.5),
-        _square("o12", 3.0, 10.0, 2.5),
-        _square("o14", 15.5, 2.0, 2.5),
+        _square("o11", 12.5, 4.0, 2.5),
+        _square("o12", 9.25, 1.05, 2.0),
+        _square("o13", 6.0, 4.0, 2.5),
+        _square("o14", 9.25, 6.95, 2.0),
     )
-    return Scenario("fig3", room, obstacles, Pose(1.5, 6.0, math.pi / 2), Pose(17.5, 6.0, math.pi / 2))
+    up = math.pi / 2
+    return Scenario("fig3", room, obstacles, Pose(1.5, 4.0, up), Pose(17.5, 4.0, up))
 
 
 def fig4_scene() -> Scenario:
     """o13 lies on the path and cannot leave it until o14 is moved: a Level-2 plan (Fig. 4).
 
-    o13 sits under o14, which sits under the top wall, so every push of o13 that could take
-    it off the path is stopped when o14 hits the wall; pushing o14 aside first frees it.
+    o13 sits under the tall o14, which sits under the ceiling: every push that could take
+    o13 off the path stops when o14 hits the ceiling (o14 blocks it). Pushing o14 aside
+    first — Level 2 — frees the way. Two fixed shelves (they cannot be pushed) keep the
+    straight path low, through o13.
     """
-    room: Room = (0.0, 0.0, 19.0, 6.0)
+    room: Room = (0.0, 0.0, 19.0, 8.0)
     obstacles = (
-        _square("o13", 9.5, 2.0, 2.5),
-        _square("o14", 9.5, 4.5, 2.5),
-        _square("o12", 4.0, 4.5, 2.5),
-        _square("o15", 15.0, 4.5, 2.5),
+        _square("o13", 9.5, 2.35, 2.5),
+        Obstacle("o14", rectangle(Pose(9.5, 5.8, 0.0), 2.5, 4.2)),
+        Obstacle("shelf1", ((0.02, 3.5), (4.5, 3.5), (4.5, 7.98), (0.02, 7.98)), movable=False),
+        Obstacle("shelf2", ((14.5, 3.5), (18.98, 3.5), (18.98, 7.98), (14.5, 7.98)), movable=False),
     )
-    return Scenario("fig4", room, obstacles, Pose(1.5, 1.0, math.pi / 2), Pose(17.5, 1.0, math.pi / 2))
+    up = math.pi / 2
+    return Scenario("fig4", room, obstacles, Pose(1.5, 2.25, up), Pose(17.5, 2.25, up))
 
 
 TEACHING_SCENES = {"fig3": fig3_scene, "fig4": fig4_scene}

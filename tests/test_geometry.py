@@ -127,9 +127,11 @@ SIZES = st.one_of(
     st.just((0.0, 0.0)),  # a point robot
     st.just((4.5, 2.25)),  # the paper's robot
     st.just((1.0, 1.0)),
+    st.tuples(st.floats(0.01, 2.0), st.floats(0.01, 2.0)),
     st.tuples(st.floats(0.01, 6.0), st.floats(0.01, 6.0)),
 )
 OFFSETS = st.sampled_from([0.0, 0.0, 0.0, 1e-3, -1e-3, 0.01, -0.01, 0.3, -0.3])
+KINDS = st.sampled_from(["random", "random", "edge", "vertex", "corner", "facing", "centre"])
 
 
 def _outward(poly: np.ndarray, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -165,37 +167,81 @@ def scene_and_queries(draw: st.DrawFn):  # noqa: ANN201
     return scene, state, length, width, queries
 
 
+def place(
+    kind: str, poly: np.ndarray, i: int, length: float, width: float, delta: float, *,
+    theta: float = 0.0, t: float = 0.5, twist: float = 0.0, flip: bool = False,
+    long_side: bool = True,
+) -> tuple[float, float, float]:
+    """A rectangle pose built from vertex or edge ``i`` of a convex polygon.
+
+    ``delta`` = 0 touches the polygon, > 0 stands off by ``delta``, < 0 pokes in by it:
+
+    * ``edge``: a side of the rectangle on edge i (its midpoint at fraction ``t``);
+    * ``facing``: vertex i faces the middle of a side (turned by ``twist`` from the outward
+      bisector); the rectangle's own axis is then the only separating axis;
+    * ``corner``: a corner of the rectangle on vertex i, the corner's right angle centred on
+      the outward bisector (turned by ``twist``), so only the corners meet;
+    * ``vertex``: a corner of the rectangle on vertex i at any ``theta`` (it may well overlap).
+
+    ``flip`` turns the rectangle by π: the same rectangle with its axes reversed.
+    """
+    turn = math.pi if flip else 0.0
+    if kind == "edge":
+        a, b, n = _outward(poly, i)
+        p = a + t * (b - a)
+        edge_angle = math.atan2(b[1] - a[1], b[0] - a[0])
+        if long_side:
+            th, half = edge_angle, width / 2
+        else:
+            th, half = edge_angle + math.pi / 2, length / 2
+        c = p + n * (half + delta)
+        return (float(c[0]), float(c[1]), th + turn)
+    v = poly[i]
+    out = (v - poly.mean(axis=0)) / np.linalg.norm(v - poly.mean(axis=0))
+    ang = math.atan2(out[1], out[0]) + twist
+    u = np.array([math.cos(ang), math.sin(ang)])
+    if kind == "facing":
+        if long_side:
+            th, half, slide = ang - math.pi / 2, width / 2, (t - 0.5) * 0.9 * length
+        else:
+            th, half, slide = ang, length / 2, (t - 0.5) * 0.9 * width
+        c = v + (half + delta) * u + slide * np.array([-u[1], u[0]])
+        return (float(c[0]), float(c[1]), th + turn)
+    if kind == "corner":
+        th = ang - math.pi / 4
+        ct, st_ = math.cos(th), math.sin(th)
+        hl, hw = length / 2, width / 2
+        c = v + [ct * hl - st_ * hw, st_ * hl + ct * hw] + delta * u
+        return (float(c[0]), float(c[1]), th + turn)
+    assert kind == "vertex"
+    sx, sy = (1, 1) if not flip else (-1, 1)
+    sy = sy if long_side else -sy
+    ct, st_ = math.cos(theta), math.sin(theta)
+    lx, ly = sx * length / 2, sy * width / 2
+    c = v + [ct * lx - st_ * ly, st_ * lx + ct * ly] + delta * u
+    return (float(c[0]), float(c[1]), theta)
+
+
 @st.composite
-def query(draw: st.DrawFn, polys: list[np.ndarray], length: float, width: float):  # noqa: ANN201
-    kind = draw(st.sampled_from(["random", "random", "edge", "vertex", "centre"]))
+def query(  # noqa: ANN201
+    draw: st.DrawFn, polys: list[np.ndarray], length: float, width: float,
+    kinds: st.SearchStrategy[str] = KINDS, offsets: st.SearchStrategy[float] = OFFSETS,
+):
+    """A pose: anywhere, on an object's centre, or :func:`place`-d against one of its
+    vertices or edges (touching, standing off or poking in)."""
+    kind = draw(kinds)
     theta = draw(st.floats(-math.pi, math.pi))
     if kind == "random":
         return (draw(st.floats(-1.0, 20.0)), draw(st.floats(-1.0, 39.0)), theta)
     poly = polys[draw(st.integers(0, len(polys) - 1))]
-    i = draw(st.integers(0, len(poly) - 1))
     if kind == "centre":
         c = poly.mean(axis=0)
         return (float(c[0]), float(c[1]), theta)
-    delta = draw(OFFSETS)
-    if kind == "edge":
-        # One side of the rectangle lies on the object's edge i (plus delta outwards).
-        a, b, n = _outward(poly, i)
-        t = draw(st.floats(0.0, 1.0))
-        p = a + t * (b - a)
-        edge_angle = math.atan2(*(b - a)[::-1])
-        if draw(st.booleans()):
-            th, half = edge_angle, width / 2  # long side along the edge
-        else:
-            th, half = edge_angle + math.pi / 2, length / 2  # short side along the edge
-        c = p + n * (half + delta)
-        return (float(c[0]), float(c[1]), th)
-    # "vertex": a corner of the rectangle on the object's vertex i.
-    v = poly[i]
-    sx, sy = draw(st.sampled_from([(1, 1), (1, -1), (-1, 1), (-1, -1)]))
-    cth, sth = math.cos(theta), math.sin(theta)
-    lx, ly = sx * length / 2, sy * width / 2
-    c = v + [cth * lx - sth * ly, sth * lx + cth * ly] + delta * (v - poly.mean(axis=0))
-    return (float(c[0]), float(c[1]), theta)
+    return place(
+        kind, poly, draw(st.integers(0, len(poly) - 1)), length, width, draw(offsets),
+        theta=theta, t=draw(st.floats(0.0, 1.0)), twist=draw(st.floats(-0.3, 0.3)),
+        flip=draw(st.booleans()), long_side=draw(st.booleans()),
+    )
 
 
 # ---------------------------------------------------------------------------- CollisionChecker
@@ -208,20 +254,49 @@ def test_collides_matches_shapely_in_paper_rooms(case) -> None:  # noqa: ANN001
     check_against_reference(scene, state, length, width, queries)
 
 
+def _ngon(name: str, cx: float, cy: float, r: float, n: int, rot: float) -> Obstacle:
+    pts = tuple(
+        (cx + r * math.cos(rot + 2 * math.pi * k / n), cy + r * math.sin(rot + 2 * math.pi * k / n))
+        for k in range(n)
+    )
+    return Obstacle(name, pts[::-1] if n % 2 else pts)  # odd ones clockwise
+
+
+@SETTINGS
+@given(
+    st.integers(3, 8), st.floats(0.5, 3.0), st.floats(-math.pi, math.pi), st.data(),
+    st.sampled_from(["edge", "facing", "corner"]),
+)
+def test_touching_is_not_a_collision_poking_is(
+    n: int, r: float, rot: float, data: st.DataObject, kind: str
+) -> None:
+    """One regular polygon in a big room; one placement touching it, 0.01 cm off it and
+    0.01 cm into it (the tolerance is 1e-9 cm). The twist (≤ 0.3 rad) stays inside every
+    vertex's normal cone (≥ π/8), so touching really is touching."""
+    scene = Scenario(
+        "one", (0.0, 0.0, 40.0, 40.0), (_ngon("p", 20.0, 20.0, r, n, rot),), Pose(1, 1), Pose(2, 2)
+    )
+    poly = np.asarray(scene.polygons(scene.initial_state())[0])
+    length, width = data.draw(st.tuples(st.floats(0.05, 6.0), st.floats(0.05, 6.0)))
+    checker = CollisionChecker(scene, scene.initial_state())
+    params = dict(
+        theta=0.0, t=data.draw(st.floats(0.0, 1.0)), twist=data.draw(st.floats(-0.3, 0.3)),
+        flip=data.draw(st.booleans()), long_side=data.draw(st.booleans()),
+    )
+    i = data.draw(st.integers(0, n - 1))
+    results = []
+    for delta in (0.0, 0.01, -0.01):
+        q = place(kind, poly, i, length, width, delta, **params)  # type: ignore[arg-type]
+        results.append(bool(checker.collides(np.array([q]), length, width)[0]))
+    assert results == [False, False, True]
+
+
 def _mixed_scene() -> Scenario:
     """Objects with 3 to 8 vertices (the checker pads shorter polygons), one fixed."""
-
-    def ngon(name: str, cx: float, cy: float, r: float, n: int, rot: float) -> Obstacle:
-        pts = tuple(
-            (cx + r * math.cos(rot + 2 * math.pi * k / n), cy + r * math.sin(rot + 2 * math.pi * k / n))
-            for k in range(n)
-        )
-        return Obstacle(name, pts[::-1] if n % 2 else pts)  # some clockwise
-
     obstacles = (
-        ngon("tri", 4.0, 4.0, 2.0, 3, 0.3),
-        ngon("pent", 12.0, 5.0, 2.5, 5, 0.1),
-        ngon("oct", 6.0, 14.0, 3.0, 8, 0.0),
+        _ngon("tri", 4.0, 4.0, 2.0, 3, 0.3),
+        _ngon("pent", 12.0, 5.0, 2.5, 5, 0.1),
+        _ngon("oct", 6.0, 14.0, 3.0, 8, 0.0),
         Obstacle("wedge", ((14.0, 12.0), (18.0, 13.0), (15.0, 17.0)), movable=False),
     )
     return Scenario("mixed", (0.0, 0.0, 19.0, 20.0), obstacles, Pose(1, 1), Pose(18, 1))

@@ -1,0 +1,389 @@
+"""Means-end BFS push planning: Level 1, Level 2, … (paper Sec. IV-B, IV-C).
+
+The footprint (the region the robot needs clear) is overlapped by some objects; each is a
+**sub-goal**, cleared one after the other in order along the path. A sub-goal succeeds
+when fewer objects overlap the footprint than before (Sec. IV-C).
+
+For one sub-goal object ``o``, breadth-first:
+
+* **Level 1** — every push direction of ``o`` from the current state; a push that takes it
+  off the footprint (termination rule 2) solves the sub-goal. Each failed push reports its
+  **blocking object** ``b``.
+* **Level 2** — back at the state before Level 1, every push of ``b`` whose goal is to
+  leave the region ``o`` would have swept (``geometry.push_sweep``); from each state where
+  ``b`` left it, ``o``'s pushes are retried.
+* **Level k** — the same, recursively, for the objects that blocked level k − 1, up to the
+  depth limit.
+
+Pruned without simulating: directions along which the object could not leave its region
+even unobstructed; pushes of an object that has used its k pushes; a (state, object,
+goal) already expanded in this search; and a push already simulated from the same state
+towards the same region is taken from a cache. Every push simulated is counted, and the
+search ends when its budget (time, pushes) runs out.
+
+The search only sees ``simulate_fn(state, push, region) -> PushOutcome``; it knows nothing
+of pymunk. Everything it does is recorded in a :class:`~namo_edu.trace.SearchTrace`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections import deque
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import shapely
+from shapely.geometry.base import BaseGeometry
+
+from .geometry import push_sweep
+from .model import AREA_EPS, NamoError, Point, Push, PushOutcome, Scenario, WorldState
+from .trace import SearchTrace, TraceNode
+
+SimulateFn = Callable[[WorldState, Push, BaseGeometry | None], PushOutcome]
+
+
+class SearchOptionError(NamoError):
+    """Impossible search options (negative L_max, zero directions, non-positive limits)."""
+
+
+@dataclass(frozen=True, slots=True)
+class SearchSettings:
+    """The search's parameters; defaults are the paper's (Sec. V).
+
+    ``max_level`` is L_max; ``samples`` the footprint samples per IDBFS depth;
+    ``directions`` the push directions (24: π/12 apart); ``pushes_per_object`` is k (None:
+    the number of objects initially on the footprint, Sec. III); ``time_limit`` (s) and
+    ``max_pushes`` are the budget; ``push_distance`` caps each push (rule 3).
+    """
+
+    max_level: int = 3
+    samples: int = 20
+    directions: int = 24
+    pushes_per_object: int | None = None
+    time_limit: float = 120.0
+    max_pushes: int = 500_000
+    push_distance: float = 10.0
+
+    def check(self, source: str = "options") -> None:
+        if self.max_level < 0:
+            raise SearchOptionError(source, "max_level", f"must be ≥ 0, got {self.max_level}")
+        if self.samples < 1:
+            raise SearchOptionError(source, "samples", f"must be ≥ 1, got {self.samples}")
+        if self.directions < 1:
+            raise SearchOptionError(source, "directions", f"must be ≥ 1, got {self.directions}")
+        if self.pushes_per_object is not None and self.pushes_per_object < 1:
+            raise SearchOptionError(source, "pushes_per_object",
+                                    f"must be ≥ 1, got {self.pushes_per_object}")
+        for name in ("time_limit", "push_distance"):
+            v = getattr(self, name)
+            if not (v > 0 and math.isfinite(v)):
+                raise SearchOptionError(source, name, f"must be positive and finite, got {v!r}")
+        if self.max_pushes < 1:
+            raise SearchOptionError(source, "max_pushes", f"must be ≥ 1, got {self.max_pushes}")
+
+
+@dataclass(frozen=True, slots=True)
+class PlannedPush:
+    """A push of a plan: object, direction, the distance simulated, and its level."""
+
+    object: str
+    angle: float
+    distance: float
+    level: int
+
+
+class BudgetExhausted(Exception):
+    """The search ran out of time or pushes."""
+
+
+class Budget:
+    """Time and push limits shared by every search of one planner run."""
+
+    def __init__(self, time_limit: float, max_pushes: int) -> None:
+        self.start = time.perf_counter()
+        self.deadline = self.start + time_limit
+        self.time_limit = time_limit
+        self.max_pushes = max_pushes
+        self.pushes = 0
+        self.physics_time = 0.0
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.start
+
+    def spend_push(self) -> None:
+        if self.pushes >= self.max_pushes:
+            raise BudgetExhausted(f"push budget of {self.max_pushes} pushes used up")
+        if time.perf_counter() > self.deadline:
+            raise BudgetExhausted(f"time limit of {self.time_limit:g} s reached")
+        self.pushes += 1
+
+
+@dataclass(frozen=True, slots=True)
+class _Task:
+    """A queued expansion: push ``obj`` out of ``region`` from ``start``.
+
+    ``stack`` holds the means-end chain above it: the (object, region) pairs to retry once
+    ``obj`` has left its region; ``chain`` the pushes made so far on the way.
+    """
+
+    parent: int
+    obj: str
+    region: int
+    start: WorldState
+    stack: tuple[tuple[str, int], ...]
+    level: int
+    chain: tuple[PlannedPush, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class SubgoalSolution:
+    pushes: tuple[PlannedPush, ...]
+    state: WorldState
+
+
+@dataclass(frozen=True, slots=True)
+class ClearResult:
+    """The outcome of clearing one footprint at one depth limit."""
+
+    success: bool
+    reason: str
+    pushes: tuple[PlannedPush, ...]
+    state: WorldState
+
+
+class PushSearch:
+    """Means-end BFS push planning for one planner run (Sec. IV-B, IV-C).
+
+    One instance serves every footprint and depth of a run: its push cache and its budget
+    are shared.
+    """
+
+    def __init__(
+        self, scenario: Scenario, simulate_fn: SimulateFn, settings: SearchSettings,
+        trace: SearchTrace, budget: Budget,
+    ) -> None:
+        self.scenario = scenario
+        self.simulate_fn = simulate_fn
+        self.settings = settings
+        self.trace = trace
+        self.budget = budget
+        self._cache: dict[tuple[WorldState, str, int, int], PushOutcome] = {}
+        self._regions: list[BaseGeometry] = []
+        self._region_keys: dict[bytes, int] = {}
+        self._sweeps: dict[tuple[int, str, int, int], int] = {}
+        self._overlaps: dict[tuple[WorldState, int], tuple[str, ...]] = {}
+        self._movable = {o.name: o.movable for o in scenario.obstacles}
+        self._index = {o.name: i for i, o in enumerate(scenario.obstacles)}
+        self.angles = [2 * math.pi * k / settings.directions for k in range(settings.directions)]
+
+    # ------------------------------------------------------------------ regions
+
+    def region(self, geom: BaseGeometry) -> int:
+        """Intern a region (footprint or sweep): one id, one trace entry, per shape."""
+        key = shapely.to_wkb(geom)
+        rid = self._region_keys.get(key)
+        if rid is None:
+            shapely.prepare(geom)
+            rid = len(self._regions)
+            self._regions.append(geom)
+            self._region_keys[key] = rid
+            tid = self.trace.region_id(_polygons(geom))
+            assert tid == rid
+        return rid
+
+    def overlap(self, state: WorldState, region: int, parent: WorldState | None = None,
+                moved: Sequence[str] = ()) -> tuple[str, ...]:
+        """Objects overlapping a region at a state (updated from the parent's where cheap)."""
+        key = (state, region)
+        cached = self._overlaps.get(key)
+        if cached is not None:
+            return cached
+        geom = self._regions[region]
+        base = self._overlaps.get((parent, region)) if parent is not None else None
+        if base is None:
+            names = [o.name for o in self.scenario.obstacles]
+        else:
+            names = sorted(set(base) | set(moved), key=self._index.__getitem__)
+        out = []
+        for name in names:
+            if base is not None and name not in moved:
+                out.append(name)
+                continue
+            poly = shapely.Polygon(self._polygon(state, name))
+            if geom.intersects(poly) and geom.intersection(poly).area > AREA_EPS:
+                out.append(name)
+        result = tuple(out)
+        self._overlaps[key] = result
+        return result
+
+    def _polygon(self, state: WorldState, name: str) -> tuple[Point, ...]:
+        i = self._index[name]
+        return self.scenario.obstacles[i].placed(state.poses[i])
+
+    # ------------------------------------------------------------------ pushes
+
+    def _simulate(self, state: WorldState, obj: str, k: int, region: int) -> tuple[PushOutcome, bool]:
+        key = (state, obj, k, region)
+        out = self._cache.get(key)
+        if out is not None:
+            return out, True
+        self.budget.spend_push()
+        t0 = time.perf_counter()
+        out = self.simulate_fn(state, Push(obj, self.angles[k], self.settings.push_distance),
+                               self._regions[region])
+        self.budget.physics_time += time.perf_counter() - t0
+        self._cache[key] = out
+        return out, False
+
+    def _can_leave(self, state: WorldState, obj: str, angle: float, region: int) -> bool:
+        """Could the object leave the region along ``angle`` if nothing were in its way?"""
+        geom = self._regions[region]
+        poly = shapely.Polygon(self._polygon(state, obj))
+        cap = self.settings.push_distance
+        ux, uy = math.cos(angle), math.sin(angle)
+        for j in range(1, 9):
+            t = cap * j / 8
+            moved = shapely.affinity.translate(poly, ux * t, uy * t)
+            if not geom.intersects(moved) or geom.intersection(moved).area <= AREA_EPS:
+                return True
+        return False
+
+    # ------------------------------------------------------------------ the search
+
+    def clear_footprint(
+        self, state: WorldState, footprint: BaseGeometry, depth_limit: int, placement: int,
+        order: Callable[[str], float] | None = None,
+    ) -> ClearResult:
+        """Clear every object off ``footprint``, sub-goal by sub-goal (Sec. IV-C).
+
+        ``order`` ranks the sub-goals (e.g. by position along the path); the first plan for
+        each sub-goal is kept. Raises :class:`BudgetExhausted` when the budget runs out.
+        """
+        fp = self.region(footprint)
+        initial = self.overlap(state, fp)
+        k_max = self.settings.pushes_per_object or max(1, len(initial))
+        used: dict[str, int] = {}
+        pushes: list[PlannedPush] = []
+        while True:
+            on = list(self.overlap(state, fp))
+            if not on:
+                break
+            if order is not None:
+                on.sort(key=order)
+            target = on[0]
+            sol = self._solve_subgoal(target, state, fp, depth_limit, placement, used, k_max)
+            if sol is None:
+                self.trace.emit("subgoal_failed", object=target, depth_limit=depth_limit,
+                                placement=placement)
+                return ClearResult(False, f"sub-goal {target} has no plan within Level "
+                                   f"{depth_limit}", tuple(pushes), state)
+            for p in sol.pushes:
+                used[p.object] = used.get(p.object, 0) + 1
+            pushes.extend(sol.pushes)
+            state = sol.state
+        left = self.overlap(state, fp)
+        if left:
+            return ClearResult(False, f"objects {', '.join(left)} stay on the footprint",
+                               tuple(pushes), state)
+        return ClearResult(True, "footprint cleared", tuple(pushes), state)
+
+    def _solve_subgoal(
+        self, target: str, state: WorldState, fp: int, depth_limit: int, placement: int,
+        used: dict[str, int], k_max: int,
+    ) -> SubgoalSolution | None:
+        trace = self.trace
+        before = self.overlap(state, fp)
+        sid = trace.state_id(state)
+        root = trace.add_node(TraceNode(
+            id=len(trace.nodes), parent=None, level=0, depth_limit=depth_limit,
+            placement=placement, subgoal=target, object=None, angle=None, region=fp,
+            goal=target, status="root", result="", distance=0.0, blocking=None, moved=(),
+            before=sid, after=sid, overlap_before=before, overlap_after=before,
+        ))
+        trace.emit("subgoal", node=root.id, object=target, overlapping=list(before))
+        queue: deque[_Task] = deque([_Task(root.id, target, fp, state, (), 1, ())])
+        trace.emit("queued", node=root.id, object=target, level=1)
+        expanded: set[tuple[WorldState, str, int, tuple[tuple[str, int], ...]]] = set()
+        levels_seen = {1}
+        trace.emit("level", level=1, object=target)
+        while queue:
+            task = queue.popleft()
+            trace.emit("expand", node=task.parent, object=task.obj, level=task.level)
+            key = (task.start, task.obj, task.region, task.stack)
+            if key in expanded:
+                trace.emit("pruned", node=task.parent, object=task.obj, reason="duplicate: "
+                           "this object was already pushed out of this region from this state")
+                continue
+            expanded.add(key)
+            if task.level not in levels_seen:
+                levels_seen.add(task.level)
+                trace.emit("level", level=task.level, object=task.obj)
+            in_chain = sum(1 for p in task.chain if p.object == task.obj)
+            if used.get(task.obj, 0) + in_chain >= k_max:
+                trace.emit("pruned", node=task.parent, object=task.obj,
+                           reason=f"{task.obj} has used its {k_max} pushes")
+                continue
+            start_id = trace.state_id(task.start)
+            start_overlap = self.overlap(task.start, fp)
+            for k, angle in enumerate(self.angles):
+                if not self._can_leave(task.start, task.obj, angle, task.region):
+                    trace.emit("pruned", node=task.parent, object=task.obj, angle=angle,
+                               reason="cannot leave its region in this direction")
+                    continue
+                out, cached = self._simulate(task.start, task.obj, k, task.region)
+                after = self.overlap(out.state, fp, task.start, out.moved)
+                cleared = out.status == "cleared"
+                top = not task.stack
+                if top and cleared:
+                    cleared = len(after) < len(before)  # Sec. IV-C: the sub-goal test
+                push = PlannedPush(task.obj, angle, out.distance, task.level)
+                result = ("solved" if top else "subgoal") if cleared else "failed"
+                node = trace.add_node(TraceNode(
+                    id=len(trace.nodes), parent=task.parent, level=task.level,
+                    depth_limit=depth_limit, placement=placement, subgoal=target,
+                    object=task.obj, angle=angle, region=task.region,
+                    goal=task.stack[-1][0] if task.stack else target, status=out.status,
+                    result=result, distance=out.distance, blocking=out.blocking,
+                    moved=out.moved, before=start_id, after=trace.state_id(out.state),
+                    overlap_before=start_overlap, overlap_after=after, cached=cached,
+                    frames=out.frames,
+                ))
+                trace.emit("push", node=node.id, object=task.obj, angle=angle,
+                           status=out.status, cached=cached)
+                if out.blocking is not None:
+                    trace.emit("blocker", node=node.id, object=out.blocking, blocked=task.obj)
+                if cleared:
+                    chain = (*task.chain, push)
+                    if top:
+                        trace.emit("solved", node=node.id, object=target, pushes=len(chain))
+                        return SubgoalSolution(chain, out.state)
+                    # Means-end: the blocker is out of the way; retry the object above it.
+                    up_obj, up_region = task.stack[-1]
+                    queue.appendleft(_Task(node.id, up_obj, up_region, out.state,
+                                           task.stack[:-1], task.level, chain))
+                    trace.emit("queued", node=node.id, object=up_obj, level=task.level)
+                    continue
+                blocker = out.blocking
+                if (blocker is None or blocker == "wall" or not self._movable[blocker]
+                        or task.level >= depth_limit):
+                    continue
+                # Level k+1: move the blocker out of the region this object would sweep.
+                skey = (task.region, task.obj, k, start_id)
+                sweep = self._sweeps.get(skey)
+                if sweep is None:
+                    geom = push_sweep(self._polygon(task.start, task.obj), angle,
+                                      self._regions[task.region], self.settings.push_distance)
+                    sweep = self.region(geom)
+                    self._sweeps[skey] = sweep
+                queue.append(_Task(node.id, blocker, sweep, task.start,
+                                   (*task.stack, (task.obj, task.region)), task.level + 1,
+                                   task.chain))
+                trace.emit("queued", node=node.id, object=blocker, level=task.level + 1)
+        return None
+
+
+def _polygons(geom: BaseGeometry) -> list[list[Point]]:
+    parts = getattr(geom, "geoms", [geom])
+    return [[(float(x), float(y)) for x, y in list(p.exterior.coords)[:-1]]
+            for p in parts if not p.is_empty and p.geom_type == "Polygon"]

@@ -1,0 +1,233 @@
+"""Search traces: a plain-data record of every search, replayed without physics (design §3.2).
+
+A :class:`SearchTrace` holds
+
+* ``states`` — world states, stored once each and referred to by index;
+* ``regions`` — the regions searches tried to clear (footprints, Level-2 sweeps), as
+  polygons, by index;
+* ``nodes`` — one :class:`TraceNode` per push tried: its tree parent, level, the push, its
+  outcome, the states before and after, and the animation frames;
+* ``events`` — every step in order (:class:`TraceEvent`): IDBFS depth raised, placement
+  sampled, sub-goal started, node queued, node expanded, push simulated, blocking object
+  found, pruned (with the reason), sub-goal solved, plan found.
+
+Nothing here imports pymunk or a planner: a trace saved to JSON reloads and is stepped
+through anywhere. Queries such as :meth:`SearchTrace.queue_at` are pure functions of the
+trace and a cursor.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+from .model import (
+    Frame,
+    NamoError,
+    Point,
+    Pose,
+    WorldState,
+    parse_json_text,
+    read_text,
+    write_json_atomic,
+)
+
+TRACE_FORMAT = "namo-edu/trace@1"
+
+
+class TraceError(NamoError):
+    """A trace file that cannot be read."""
+
+
+@dataclass(frozen=True, slots=True)
+class TraceNode:
+    """One push in a search tree (paper Figs. 3 and 4).
+
+    ``parent`` is the node this one hangs under in the tree: the root of the sub-goal,
+    the Level-1 push whose blocking object a Level-2 push moves, or the Level-2 push after
+    which the Level-1 object is retried. ``before`` is the state the push started from —
+    for a Level-2 push that is the state *before* Level 1 (Sec. IV-B).
+    ``status`` is the push outcome (``cleared``, ``blocked``, ``infeasible``, ``capped``),
+    or ``root`` for the root of a sub-goal; ``result`` says what it meant for the search:
+    ``solved`` (the sub-goal is solved), ``subgoal`` (the object left its region and the
+    object above it in the means-end chain is retried), ``failed``, or ``""``.
+    """
+
+    id: int
+    parent: int | None
+    level: int
+    depth_limit: int
+    placement: int
+    subgoal: str
+    object: str | None
+    angle: float | None
+    region: int
+    goal: str
+    status: str
+    result: str
+    distance: float
+    blocking: str | None
+    moved: tuple[str, ...]
+    before: int
+    after: int
+    overlap_before: tuple[str, ...]
+    overlap_after: tuple[str, ...]
+    cached: bool = False
+    frames: tuple[Frame, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class TraceEvent:
+    """One step of a search, in order: ``kind`` and its plain-data fields."""
+
+    kind: str
+    data: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def node(self) -> int | None:
+        n = self.data.get("node")
+        return int(n) if n is not None else None
+
+
+@dataclass
+class SearchTrace:
+    """The record of one planner run; see the module docstring."""
+
+    scenario: str = ""
+    planner: str = ""
+    states: list[WorldState] = field(default_factory=list)
+    regions: list[list[list[Point]]] = field(default_factory=list)
+    nodes: list[TraceNode] = field(default_factory=list)
+    events: list[TraceEvent] = field(default_factory=list)
+    _state_index: dict[WorldState, int] = field(default_factory=dict, repr=False, compare=False)
+
+    # ------------------------------------------------------------------ recording
+
+    def state_id(self, state: WorldState) -> int:
+        i = self._state_index.get(state)
+        if i is None:
+            i = len(self.states)
+            self.states.append(state)
+            self._state_index[state] = i
+        return i
+
+    def region_id(self, polygons: list[list[Point]]) -> int:
+        self.regions.append(polygons)
+        return len(self.regions) - 1
+
+    def emit(self, kind: str, **data: Any) -> None:
+        self.events.append(TraceEvent(kind, data))
+
+    def add_node(self, node: TraceNode) -> TraceNode:
+        assert node.id == len(self.nodes)
+        self.nodes.append(node)
+        return node
+
+    # ------------------------------------------------------------------ queries
+
+    def __len__(self) -> int:
+        return len(self.events)
+
+    def node_at(self, step: int) -> TraceNode | None:
+        """The node the event at ``step`` concerns, or the latest one before it."""
+        for k in range(min(step, len(self.events) - 1), -1, -1):
+            n = self.events[k].node
+            if n is not None:
+                return self.nodes[n]
+        return None
+
+    def state_at(self, step: int) -> WorldState | None:
+        """The world state shown at ``step``: the state after the current node's push."""
+        node = self.node_at(step)
+        return self.states[node.after] if node else (self.states[0] if self.states else None)
+
+    def queue_at(self, step: int) -> list[int]:
+        """Node ids waiting in the BFS queue after the event at ``step``, in order."""
+        queue: list[int] = []
+        for ev in self.events[: step + 1]:
+            if ev.kind == "queued":
+                queue.append(int(ev.data["node"]))
+            elif ev.kind == "expand" and int(ev.data["node"]) in queue:
+                queue.remove(int(ev.data["node"]))
+            elif ev.kind in ("subgoal", "placement"):
+                queue.clear()
+        return queue
+
+    def children(self, node_id: int) -> list[TraceNode]:
+        return [n for n in self.nodes if n.parent == node_id]
+
+    def steps(self, kind: str) -> Iterator[int]:
+        """Indices of the events of one kind (timeline markers)."""
+        return (k for k, ev in enumerate(self.events) if ev.kind == kind)
+
+    # ------------------------------------------------------------------ JSON
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "format": TRACE_FORMAT,
+            "scenario": self.scenario,
+            "planner": self.planner,
+            "states": [[p.as_list() for p in s.poses] for s in self.states],
+            "regions": self.regions,
+            "nodes": [_node_to_dict(n) for n in self.nodes],
+            "events": [{"kind": e.kind, **e.data} for e in self.events],
+        }
+
+    @classmethod
+    def from_dict(cls, data: Any, source: str = "<trace>") -> SearchTrace:
+        if not isinstance(data, dict) or data.get("format") != TRACE_FORMAT:
+            raise TraceError(source, "format", f"must be {TRACE_FORMAT!r}")
+        try:
+            states = [WorldState(tuple(Pose(*map(float, p)) for p in s)) for s in data["states"]]
+            trace = cls(str(data["scenario"]), str(data["planner"]), states,
+                        [[[(float(x), float(y)) for x, y in poly] for poly in r]
+                         for r in data["regions"]])
+            trace.nodes = [_node_from_dict(n) for n in data["nodes"]]
+            trace.events = [TraceEvent(str(e["kind"]), {k: v for k, v in e.items() if k != "kind"})
+                            for e in data["events"]]
+        except (KeyError, TypeError, ValueError) as exc:
+            raise TraceError(source, "", f"malformed trace ({exc!r})") from None
+        trace._state_index = {s: i for i, s in enumerate(states)}
+        return trace
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        write_json_atomic(path, self.to_dict())
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> SearchTrace:
+        source = str(path)
+        return cls.from_dict(parse_json_text(read_text(path, TraceError), source, TraceError), source)
+
+
+def _node_to_dict(n: TraceNode) -> dict[str, Any]:
+    d = asdict(n)
+    d["moved"] = list(n.moved)
+    d["overlap_before"] = list(n.overlap_before)
+    d["overlap_after"] = list(n.overlap_after)
+    d["frames"] = [
+        {"t": f.t, "pusher": f.pusher.as_list() if f.pusher else None,
+         "poses": [[name, p.as_list()] for name, p in f.poses]}
+        for f in n.frames
+    ]
+    return d
+
+
+def _node_from_dict(d: dict[str, Any]) -> TraceNode:
+    frames = tuple(
+        Frame(float(f["t"]), Pose(*f["pusher"]) if f["pusher"] is not None else None,
+              tuple((str(name), Pose(*p)) for name, p in f["poses"]))
+        for f in d["frames"]
+    )
+    return TraceNode(
+        id=int(d["id"]), parent=None if d["parent"] is None else int(d["parent"]),
+        level=int(d["level"]), depth_limit=int(d["depth_limit"]), placement=int(d["placement"]),
+        subgoal=str(d["subgoal"]), object=d["object"],
+        angle=None if d["angle"] is None else float(d["angle"]), region=int(d["region"]),
+        goal=str(d["goal"]), status=str(d["status"]), result=str(d["result"]),
+        distance=float(d["distance"]), blocking=d["blocking"], moved=tuple(d["moved"]),
+        before=int(d["before"]), after=int(d["after"]),
+        overlap_before=tuple(d["overlap_before"]), overlap_after=tuple(d["overlap_after"]),
+        cached=bool(d["cached"]), frames=frames,
+    )
