@@ -60,7 +60,7 @@ def bare_space(
         pivot.max_force = s.floor_friction * mass * s.gravity
         gear = pymunk.GearJoint(space.static_body, body, 0, 1)
         gear.max_bias = 0
-        gear.max_force = s.floor_friction * mass * s.gravity * _mean_radius(local)
+        gear.max_force = s.floor_friction * mass * s.gravity * _mean_radius(tuple(local))
         space.add(body, shape, pivot, gear)
         bodies.append(body)
     pusher = pymunk.Body(body_type=pymunk.Body.KINEMATIC)

@@ -182,14 +182,21 @@ def _read_push_file(path: str, scene: Scenario) -> tuple[str, float, float | Non
 def cmd_show(args: argparse.Namespace) -> int:
     scene = load_scenario(args.scenario)
     out = _check_output(args.output, (".png", ".gif", ".svg", ".pdf"))
+    start = scene.initial_state()
+    gif = out.suffix.lower() == ".gif"
+    if args.push_file and _file_format(args.push_file) == "namo-edu/plan@1":
+        if gif:
+            raise UsageError(str(out), "-o", "a plan is shown as a picture (.png, .svg, .pdf)")
+        _write_figure(_plan_figure(scene, args.push_file), out)
+        print(f"wrote {out}")
+        return EXIT_OK
     outcome = None
     if args.push_file:
         obj, angle, cap = _read_push_file(args.push_file, scene)
         outcome = _simulate(scene, obj, angle, cap)
-    elif out.suffix.lower() == ".gif":
+    elif gif:
         raise UsageError(str(out), "-o", "a GIF shows a push: give a push file (namo-edu push)")
-    start = scene.initial_state()
-    if out.suffix.lower() == ".gif":
+    if gif:
         assert outcome is not None
         _write_gif(scene, start, outcome, out)
     else:
@@ -200,6 +207,29 @@ def cmd_show(args: argparse.Namespace) -> int:
         _write_figure(fig, out)
     print(f"wrote {out}")
     return EXIT_OK
+
+
+def _file_format(path: str) -> Any:
+    data = parse_json_text(read_text(path, UsageError), path, UsageError)
+    return data.get("format") if isinstance(data, dict) else None
+
+
+def _plan_figure(scene: Scenario, path: str) -> Any:
+    from .geometry import straight_path
+    from .model import state_from_polygons
+    from .validate import load_plan
+    from .viz import world_figure
+
+    data = load_plan(path, scene)
+    final = state_from_polygons(scene, [o["vertices"] for o in data["final_obstacles"]])
+    region = None
+    if "corridor" in data:
+        c = data["corridor"]
+        region = straight_path((c["center"][0], c["center"][1]), c["angle"], scene.path)
+    pushes = ", ".join(f"{p['object']} {math.degrees(p['angle']):.0f}°" for p in data["pushes"])
+    verdict = "plan" if data["success"] else "no plan"
+    title = f"{scene.name}: {data['planner']} {verdict}" + (f" — {pushes}" if pushes else "")
+    return world_figure(scene, final, region=region, title=title)
 
 
 def _write_gif(scene: Scenario, start: WorldState, outcome: PushOutcome, out: Path,
@@ -321,7 +351,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     sh = sub.add_parser("show", help="draw a scenario (PNG) or a push (PNG or GIF)")
     sh.add_argument("scenario")
-    sh.add_argument("push_file", nargs="?", help="a push file from `namo-edu push`")
+    sh.add_argument("push_file", nargs="?", help="a push file (namo-edu push) or a plan file")
     sh.add_argument("-o", "--output", required=True, help="picture.png or push.gif")
     sh.set_defaults(func=cmd_show)
 

@@ -530,6 +530,18 @@ def obstacles_to_list(scenario: Scenario, state: WorldState) -> list[dict[str, A
     ]
 
 
+def state_from_polygons(scenario: Scenario, polygons: Sequence[Sequence[Point]]) -> WorldState:
+    """The world state whose object polygons are ``polygons`` (rigid copies, in order)."""
+    poses = []
+    for o, verts in zip(scenario.obstacles, polygons, strict=True):
+        cx, cy = polygon_centroid(verts)
+        ox, oy = o.centroid
+        (ax, ay), (bx, by) = o.vertices[0], verts[0]
+        theta = math.atan2(by - cy, bx - cx) - math.atan2(ay - oy, ax - ox)
+        poses.append(Pose(cx, cy, math.atan2(math.sin(theta), math.cos(theta))))
+    return WorldState(tuple(poses))
+
+
 def push_outcome_to_dict(scenario: Scenario, outcome: PushOutcome) -> dict[str, Any]:
     """The ``namo-edu/push@1`` document (design §4.3).
 

@@ -26,11 +26,13 @@ clears exactly that state for the bodies that took part in the last push.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import pymunk
 import shapely
 from pymunk._chipmunk import ffi, lib
@@ -158,7 +160,7 @@ class World:
             pivot.max_force = s.floor_friction * mass * s.gravity
             gear = pymunk.GearJoint(static, body, 0.0, 1.0)
             gear.max_bias = 0.0
-            gear.max_force = s.floor_friction * mass * s.gravity * _mean_radius(local)
+            gear.max_force = s.floor_friction * mass * s.gravity * _mean_radius(tuple(local))
             space.add(pivot, gear)
             self._bodies.append(body)
             self._joints.append((pivot, gear))
@@ -598,21 +600,18 @@ def _overlaps(vertices: Sequence[Point], region: BaseGeometry) -> bool:
     return bool(region.intersects(poly) and region.intersection(poly).area > AREA_EPS)
 
 
-def _mean_radius(local: Sequence[Point], n: int = 40) -> float:
-    """Mean distance of the polygon's area from its centroid: ∫r dA / A, on a fixed grid."""
+@functools.lru_cache(maxsize=256)
+def _mean_radius(local: tuple[Point, ...], n: int = 60) -> float:
+    """Mean distance of the polygon's area from its centroid, ∫r dA / A, on a fixed grid.
+
+    Times μ·m·g it is the floor's friction torque on a sliding, spinning object.
+    """
     xs = [p[0] for p in local]
     ys = [p[1] for p in local]
-    poly = shapely.Polygon(local)
-    total = 0.0
-    count = 0
-    for a in range(n):
-        for b in range(n):
-            x = min(xs) + (a + 0.5) * (max(xs) - min(xs)) / n
-            y = min(ys) + (b + 0.5) * (max(ys) - min(ys)) / n
-            if poly.contains(shapely.Point(x, y)):
-                total += math.hypot(x, y)
-                count += 1
-    return total / count if count else 0.0
+    gx, gy = np.meshgrid(np.linspace(min(xs), max(xs), n + 1)[:-1] + (max(xs) - min(xs)) / (2 * n),
+                         np.linspace(min(ys), max(ys), n + 1)[:-1] + (max(ys) - min(ys)) / (2 * n))
+    inside = shapely.contains_xy(shapely.Polygon(local), gx, gy)
+    return float(np.hypot(gx[inside], gy[inside]).mean()) if inside.any() else 0.0
 
 
 def backoff_distance(

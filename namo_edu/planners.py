@@ -132,6 +132,11 @@ def plan_straight(scenario: Scenario, seed: int, settings: SearchSettings) -> Pl
                     break
                 if depth == 0:
                     continue
+                fixed = [o for o in pl.objects if not scenario.obstacle(o).movable]
+                if fixed:
+                    trace.emit("pruned", placement=i, reason=f"the path overlaps {', '.join(fixed)}, "
+                               "which cannot be pushed")
+                    continue
                 fp = straight_path(pl.center, pl.angle, path)
                 ux, uy = math.cos(pl.angle), math.sin(pl.angle)
                 cx, cy = pl.center

@@ -326,6 +326,7 @@ class PushSearch:
                 continue
             start_id = trace.state_id(task.start)
             start_overlap = self.overlap(task.start, fp)
+            retries: list[int] = []
             for k, angle in enumerate(self.angles):
                 if not self._can_leave(task.start, task.obj, angle, task.region):
                     trace.emit("pruned", node=task.parent, object=task.obj, angle=angle,
@@ -359,10 +360,13 @@ class PushSearch:
                         trace.emit("solved", node=node.id, object=target, pushes=len(chain))
                         return SubgoalSolution(chain, out.state)
                     # Means-end: the blocker is out of the way; retry the object above it.
+                    # Retries go to the front of the queue (in order): they complete a chain.
                     up_obj, up_region = task.stack[-1]
-                    queue.appendleft(_Task(node.id, up_obj, up_region, out.state,
-                                           task.stack[:-1], task.level, chain))
-                    trace.emit("queued", node=node.id, object=up_obj, level=task.level)
+                    queue.insert(len(retries), _Task(node.id, up_obj, up_region, out.state,
+                                                     task.stack[:-1], task.level, chain))
+                    trace.emit("queued", node=node.id, object=up_obj, level=task.level,
+                               position=len(retries))
+                    retries.append(node.id)
                     continue
                 blocker = out.blocking
                 if (blocker is None or blocker == "wall" or not self._movable[blocker]

@@ -148,7 +148,8 @@ class SearchTrace:
         queue: list[int] = []
         for ev in self.events[: step + 1]:
             if ev.kind == "queued":
-                queue.append(int(ev.data["node"]))
+                pos = ev.data.get("position")
+                queue.insert(len(queue) if pos is None else int(pos), int(ev.data["node"]))
             elif ev.kind == "expand" and int(ev.data["node"]) in queue:
                 queue.remove(int(ev.data["node"]))
             elif ev.kind in ("subgoal", "placement"):

@@ -314,12 +314,26 @@ def test_collides_matches_shapely_with_mixed_vertex_counts(data: st.DataObject) 
     check_against_reference(scene, state, length, width, queries)
 
 
+def _square(name: str, x0: float, y0: float, side: float) -> Obstacle:
+    return Obstacle(name, ((x0, y0), (x0 + side, y0), (x0 + side, y0 + side), (x0, y0 + side)))
+
+
 @pytest.fixture(scope="module")
 def fig3() -> Scenario:
-    return scenarios.fig3_scene()
+    """A fixed copy of an early Fig. 3 layout, so the exact cases below do not move when the
+    teaching scenes are tuned: room [0, 19] x [0, 12]; o11 [11.25, 13.75] x [5.05, 7.55],
+    o13 [4.75, 7.25] x [4.55, 7.05], o12 [1.75, 4.25] x [8.75, 11.25],
+    o14 [14.25, 16.75] x [0.75, 3.25]."""
+    obstacles = (
+        _square("o11", 11.25, 5.05, 2.5),
+        _square("o13", 4.75, 4.55, 2.5),
+        _square("o12", 1.75, 8.75, 2.5),
+        _square("o14", 14.25, 0.75, 2.5),
+    )
+    up = math.pi / 2
+    return Scenario("fig3-copy", (0.0, 0.0, 19.0, 12.0), obstacles, Pose(1.5, 6, up), Pose(17.5, 6, up))
 
 
-# o13 in Fig. 3 is the square [4.75, 7.25] x [4.55, 7.05]; the room is [0, 19] x [0, 12].
 @pytest.mark.parametrize(
     ("pose", "expected", "what"),
     [
@@ -509,10 +523,30 @@ def test_overlapping_follows_the_state(fig3: Scenario) -> None:
     assert overlapping(fig3, turned, region) == ("o11", "o13", "o12")
 
 
-def test_overlapping_vertical_path_fig4() -> None:
-    scene = scenarios.fig4_scene()
-    region = straight_path((9.5, 3.0), math.pi / 2, PathSpec(6.0, 1.5))
-    assert overlapping(scene, scene.initial_state(), region) == ("o13", "o14")
+def test_overlapping_vertical_path(fig3: Scenario) -> None:
+    # x in [5.75, 7.25], y in [0.5, 11.5]: o13 (x <= 7.25) and o12 (x <= 4.25) — only o13.
+    region = straight_path((6.5, 6.0), math.pi / 2, PathSpec(11.0, 1.5))
+    assert overlapping(fig3, fig3.initial_state(), region) == ("o13",)
+    # Shifted 0.75 right it only touches o13.
+    region = straight_path((8.0, 6.0), math.pi / 2, PathSpec(11.0, 1.5))
+    assert overlapping(fig3, fig3.initial_state(), region) == ()
+
+
+def _start_goal_path(scene: Scenario):  # noqa: ANN202
+    s, g = scene.start, scene.goal
+    angle = math.atan2(g.y - s.y, g.x - s.x)
+    center = ((s.x + g.x) / 2, (s.y + g.y) / 2)
+    return straight_path(center, angle, scene.path)
+
+
+def test_overlapping_teaching_scenes_as_their_docstrings_say() -> None:
+    # Fig. 3: "two objects, o13 and o11, on the straight path"; Fig. 4: "o13 lies on the
+    # path". The path here runs from the start to the goal pose.
+    fig3 = scenarios.fig3_scene()
+    want = tuple(n for n in fig3.names if n in {"o11", "o13"})
+    assert overlapping(fig3, fig3.initial_state(), _start_goal_path(fig3)) == want
+    fig4 = scenarios.fig4_scene()
+    assert overlapping(fig4, fig4.initial_state(), _start_goal_path(fig4)) == ("o13",)
 
 
 # ---------------------------------------------------------------------------- clearing distance
