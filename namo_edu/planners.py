@@ -17,13 +17,15 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import shapely
 
-from .geometry import path_ends, straight_path
+from .geometry import CollisionChecker, path_ends, straight_path, swept_body
 from .model import (
     PLAN_FORMAT,
     NamoError,
@@ -31,13 +33,15 @@ from .model import (
     Scenario,
     WorldState,
     obstacles_to_list,
+    rectangle,
     write_json_atomic,
 )
 from .placement import overlap_maps, sample_placements
 from .push_search import Budget, BudgetExhausted, PlannedPush, PushSearch, SearchSettings
+from .rrt import CollisionFn, ShrinkAttempt, Tree, plan_path, shrink_scales, shrinking_rrt
 from .trace import SearchTrace
 
-PLANNERS = ("straight",)
+PLANNERS = ("rrt", "straight", "mincol")
 
 
 class PlanError(NamoError):
@@ -82,6 +86,8 @@ def plan(
     settings.check()
     fn: Callable[[Scenario, int, SearchSettings], PlanResult] | None = {
         "straight": plan_straight,
+        "rrt": plan_rrt,
+        "mincol": plan_mincol,
     }.get(planner)
     if fn is None:
         raise PlanError("plan", "planner", f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})")
@@ -174,6 +180,183 @@ def plan_straight(scenario: Scenario, seed: int, settings: SearchSettings) -> Pl
 
 class _Stop(Exception):
     pass
+
+
+# ---------------------------------------------------------------------------- RRT planners
+
+
+def _collision_fn_for(scenario: Scenario, state: WorldState) -> Callable[[float], CollisionFn]:
+    checker = CollisionChecker(scenario, state)
+    r = scenario.robot
+
+    def for_scale(s: float) -> CollisionFn:
+        return lambda q: checker.collides(q, r.length * s, r.width * s)
+
+    return for_scale
+
+
+def _rrt_kwargs(scenario: Scenario, settings: SearchSettings) -> dict[str, Any]:
+    return {"bounds": scenario.room, "weight": scenario.robot.length / 2, "step": settings.rrt_step,
+            "resolution": settings.rrt_resolution, "shortcut": settings.shortcut}
+
+
+def _record_attempts(trace: SearchTrace, sample: int, depth: int, attempts: list[ShrinkAttempt]) -> None:
+    for a in attempts:
+        res = a.result
+        trace.rrt.append({
+            "sample": sample, "depth": depth, "scale": a.scale, "area": a.area_ratio,
+            "success": res.success, "reason": res.reason, "iterations": res.iterations,
+            "collision_checks": res.collision_checks,
+            "start_tree": _tree_dict(res.start_tree), "goal_tree": _tree_dict(res.goal_tree),
+            "meet": list(res.meet) if res.meet else None,
+            "path": [p.as_list() for p in res.path],
+        })
+        trace.emit("shrink", sample=sample, scale=a.scale, area=a.area_ratio, success=res.success,
+                   reason=res.reason, attempt=len(trace.rrt) - 1)
+
+
+def _tree_dict(tree: Tree, limit: int = 4000) -> dict[str, Any]:
+    n = min(tree.n, limit)
+    return {"q": np.round(tree.q[:n], 5).tolist(), "parent": tree.parent[:n].tolist()}
+
+
+def plan_rrt(scenario: Scenario, seed: int, settings: SearchSettings) -> PlanResult:
+    """The collision-free baseline: RRT-Connect with the full-size body, no pushes (Sec. V)."""
+    rng = np.random.default_rng(seed)
+    trace = SearchTrace(scenario.name, "rrt")
+    start = scenario.initial_state()
+    trace.state_id(start)
+    t0 = time.perf_counter()
+    col = _collision_fn_for(scenario, start)(1.0)
+    iterations = max(settings.rrt_iterations, 1)
+    res = plan_path(scenario.start, scenario.goal, collision_fn=col, rng=rng,
+                    max_iterations=iterations, time_limit=settings.time_limit,
+                    **_rrt_kwargs(scenario, settings))
+    _record_attempts(trace, 0, 0, [ShrinkAttempt(1.0, 1.0, res)])
+    reason = res.reason if not res.success else "collision-free path found"
+    trace.emit("plan", success=res.success, reason=reason, pushes=0)
+    stats = {"time_s": time.perf_counter() - t0, "pushes_simulated": 0,
+             "nodes": res.start_tree.n + res.goal_tree.n, "shrink_steps": 0,
+             "iterations": res.iterations, "collision_checks": res.collision_checks, "reason": reason}
+    return PlanResult(scenario, "rrt", seed, res.success, reason, (), start, None, res.path, stats, trace)
+
+
+def densify(path: tuple[Pose, ...], step: float, angle_step: float) -> list[Pose]:
+    """Poses along a path at most ``step`` cm and ``angle_step`` rad apart (turns the short way)."""
+    out: list[Pose] = [path[0]] if path else []
+    for a, b in zip(path, path[1:], strict=False):
+        dth = math.atan2(math.sin(b.theta - a.theta), math.cos(b.theta - a.theta))
+        n = max(1, math.ceil(max(math.hypot(b.x - a.x, b.y - a.y) / step, abs(dth) / angle_step)))
+        for k in range(1, n + 1):
+            t = k / n
+            out.append(Pose(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * dth))
+    return out
+
+
+def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> PlanResult:
+    """The minimal collision push planner (Sec. IV-A, IV-C).
+
+    IDBFS over depth 0 … L_max; at each depth, ``settings.samples`` candidate paths, each
+    from a run of the shrinking RRT-Connect. The full-size body swept along a candidate's
+    discrete poses is the footprint; push planning clears it, sub-goals in order along the
+    path; the full-size robot path is then re-checked against the final state. The first
+    plan found is returned.
+    """
+    from .physics import World
+
+    rng = np.random.default_rng(seed)
+    trace = SearchTrace(scenario.name, "mincol")
+    budget = Budget(settings.time_limit, settings.max_pushes)
+    world = World(scenario)
+    search = PushSearch(scenario, world.simulate_push, settings, trace, budget)
+    start = scenario.initial_state()
+    trace.state_id(start)
+    for_scale = _collision_fn_for(scenario, start)
+    ladder = shrink_scales() if settings.shrink else [1.0]
+    first_rung = 0
+    reason = f"no plan up to IDBFS depth {settings.max_level} with {settings.samples} paths per depth"
+    success, final = False, start
+    pushes: tuple[PlannedPush, ...] = ()
+    path: tuple[Pose, ...] = ()
+    shrink_steps = 0
+    rounds = 0
+    try:
+        for depth in range(settings.max_level + 1):
+            rounds = depth
+            trace.emit("depth", depth=depth)
+            for i in range(settings.samples):
+                sh = shrinking_rrt(
+                    scenario.start, scenario.goal, collision_fn_for=for_scale, rng=rng,
+                    scales=ladder[first_rung:], max_iterations=settings.rrt_iterations,
+                    time_limit=settings.rrt_attempt_time, deadline=budget.deadline,
+                    **_rrt_kwargs(scenario, settings),
+                )
+                _record_attempts(trace, i, depth, sh.attempts)
+                if not sh.success:
+                    if budget.elapsed() > settings.time_limit:
+                        raise BudgetExhausted(f"time limit of {settings.time_limit:g} s reached")
+                    continue
+                rung = ladder.index(sh.scale)
+                shrink_steps = max(shrink_steps, rung)
+                first_rung = rung  # later candidates start where this one found a path
+                poses = densify(sh.path, 0.25, math.radians(5.0))
+                fp = swept_body(poses, scenario.robot).simplify(0.005)
+                on = search.overlap(start, search.region(fp))
+                trace.emit("placement", index=i, depth=depth, scale=sh.scale, objects=list(on),
+                           path=[p.as_list() for p in sh.path])
+                if not on:
+                    success, path, final = True, sh.path, start
+                    break
+                if depth == 0:
+                    continue
+                fixed = [o for o in on if not scenario.obstacle(o).movable]
+                if fixed:
+                    trace.emit("pruned", placement=i, reason=f"the path overlaps {', '.join(fixed)}, "
+                               "which cannot be pushed")
+                    continue
+                order = _order_along(scenario, start, poses)
+                res = search.clear_footprint(start, fp, depth, i, order=order)
+                if not res.success:
+                    continue
+                # The full-size robot drives the path: re-check it against the final state.
+                dense = densify(sh.path, 0.05, math.radians(2.0))
+                hits = CollisionChecker(scenario, res.state).collides(
+                    np.array([p.as_list() for p in dense]), scenario.robot.length, scenario.robot.width)
+                if hits.any():
+                    trace.emit("pruned", placement=i, reason="the full-size robot still collides on the path")
+                    continue
+                success, pushes, final, path = True, res.pushes, res.state, sh.path
+                break
+            if success:
+                break
+    except BudgetExhausted as exc:
+        reason = str(exc)
+    if success:
+        reason = "footprint cleared" if pushes else "the shrunk path's footprint is free: no push needed"
+    trace.emit("plan", success=success, reason=reason, pushes=len(pushes))
+    stats = {
+        "time_s": budget.elapsed(), "pushes_simulated": budget.pushes, "nodes": len(trace.nodes),
+        "shrink_steps": shrink_steps, "physics_time_s": budget.physics_time, "idbfs_depth": rounds,
+        "reason": reason,
+    }
+    return PlanResult(scenario, "mincol", seed, success, reason, tuple(pushes), final, None,
+                      tuple(path), stats, trace)
+
+
+def _order_along(scenario: Scenario, state: WorldState, poses: list[Pose]) -> Callable[[str], float]:
+    """Rank objects by the first pose along the path whose full-size body overlaps them."""
+    bodies = [shapely.Polygon(rectangle(p, scenario.robot.length, scenario.robot.width)) for p in poses]
+    tree = shapely.STRtree(bodies)
+    cache: dict[str, float] = {}
+
+    def key(name: str) -> float:
+        if name not in cache:
+            poly = shapely.Polygon(scenario.obstacle(name).placed(state.poses[scenario.index(name)]))
+            hits = [int(k) for k in tree.query(poly) if bodies[int(k)].intersection(poly).area > 0]
+            cache[name] = float(min(hits)) if hits else math.inf
+        return cache[name]
+
+    return key
 
 
 # ---------------------------------------------------------------------------- plan files

@@ -64,6 +64,12 @@ class SearchSettings:
     time_limit: float = 120.0
     max_pushes: int = 500_000
     push_distance: float = 10.0
+    rrt_iterations: int = 3000
+    rrt_attempt_time: float = 2.0
+    rrt_step: float = 1.0
+    rrt_resolution: float = 0.1
+    shortcut: int = 200
+    shrink: bool = True
 
     def check(self, source: str = "options") -> None:
         if self.max_level < 0:
@@ -75,12 +81,16 @@ class SearchSettings:
         if self.pushes_per_object is not None and self.pushes_per_object < 1:
             raise SearchOptionError(source, "pushes_per_object",
                                     f"must be ≥ 1, got {self.pushes_per_object}")
-        for name in ("time_limit", "push_distance"):
+        for name in ("time_limit", "push_distance", "rrt_attempt_time", "rrt_step", "rrt_resolution"):
             v = getattr(self, name)
             if not (v > 0 and math.isfinite(v)):
                 raise SearchOptionError(source, name, f"must be positive and finite, got {v!r}")
         if self.max_pushes < 1:
             raise SearchOptionError(source, "max_pushes", f"must be ≥ 1, got {self.max_pushes}")
+        if self.rrt_iterations < 1:
+            raise SearchOptionError(source, "rrt_iterations", f"must be ≥ 1, got {self.rrt_iterations}")
+        if self.shortcut < 0:
+            raise SearchOptionError(source, "shortcut", f"must be ≥ 0, got {self.shortcut}")
 
 
 @dataclass(frozen=True, slots=True)

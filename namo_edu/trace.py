@@ -101,6 +101,7 @@ class SearchTrace:
     regions: list[list[list[Point]]] = field(default_factory=list)
     nodes: list[TraceNode] = field(default_factory=list)
     events: list[TraceEvent] = field(default_factory=list)
+    rrt: list[dict[str, Any]] = field(default_factory=list)
     _state_index: dict[WorldState, int] = field(default_factory=dict, repr=False, compare=False)
 
     # ------------------------------------------------------------------ recording
@@ -174,6 +175,7 @@ class SearchTrace:
             "regions": self.regions,
             "nodes": [_node_to_dict(n) for n in self.nodes],
             "events": [{"kind": e.kind, **e.data} for e in self.events],
+            "rrt": self.rrt,
         }
 
     @classmethod
@@ -188,6 +190,7 @@ class SearchTrace:
             trace.nodes = [_node_from_dict(n) for n in data["nodes"]]
             trace.events = [TraceEvent(str(e["kind"]), {k: v for k, v in e.items() if k != "kind"})
                             for e in data["events"]]
+            trace.rrt = list(data.get("rrt", []))
         except (KeyError, TypeError, ValueError) as exc:
             raise TraceError(source, "", f"malformed trace ({exc!r})") from None
         trace._state_index = {s: i for i, s in enumerate(states)}

@@ -1,0 +1,278 @@
+"""RRT-Connect in SE(2), written here (Kuffner & LaValle 2000; paper Sec. IV-A).
+
+Two trees grow from the start and the goal. Each iteration samples a configuration
+uniformly in the room, **extends** one tree one step towards it, then **connects** the other
+tree to the new node (extending until it reaches it or is trapped); then the trees swap.
+When they meet, the path runs from the start through the meeting point to the goal.
+
+The planner knows nothing of the world: it takes ``collision_fn(poses (N, 3)) -> (N,)``
+booleans, checked for a whole edge at once at a fixed resolution. Distances use a
+weighted SE(2) metric: ``√(dx² + dy² + (w·dθ)²)``, ``w`` the robot's half-length, so a
+turn counts as the arc its front end travels.
+
+:func:`shrinking_rrt` wraps it as the paper does: full size first, then the body's area
+×0.9 per attempt (both sides ×√0.9), and a point robot last (Sec. IV-A). Every attempt is
+recorded: its scale, both trees, where they met and the path.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .model import Pose
+
+CollisionFn = Callable[[NDArray[np.float64]], NDArray[np.bool_]]
+Bounds = tuple[float, float, float, float]
+
+
+def wrap(a: NDArray[np.float64] | float) -> NDArray[np.float64]:
+    return np.asarray((np.asarray(a) + math.pi) % (2 * math.pi) - math.pi, dtype=np.float64)
+
+
+class Tree:
+    """An RRT: node poses in a numpy array grown in blocks, and parent indices."""
+
+    def __init__(self, root: NDArray[np.float64], capacity: int = 256) -> None:
+        self.q = np.empty((capacity, 3))
+        self.parent = np.empty(capacity, dtype=np.int64)
+        self.q[0] = root
+        self.parent[0] = -1
+        self.n = 1
+
+    def add(self, q: NDArray[np.float64], parent: int) -> int:
+        if self.n == self.q.shape[0]:
+            self.q = np.concatenate([self.q, np.empty_like(self.q)])
+            self.parent = np.concatenate([self.parent, np.empty_like(self.parent)])
+        self.q[self.n] = q
+        self.parent[self.n] = parent
+        self.n += 1
+        return self.n - 1
+
+    def nearest(self, q: NDArray[np.float64], w: float) -> int:
+        d = self.q[: self.n] - q
+        d[:, 2] = wrap(d[:, 2]) * w
+        return int(np.argmin(np.einsum("ij,ij->i", d, d)))
+
+    def branch(self, i: int) -> list[NDArray[np.float64]]:
+        """Poses from the root to node ``i``."""
+        out = []
+        while i >= 0:
+            out.append(self.q[i].copy())
+            i = int(self.parent[i])
+        return out[::-1]
+
+    def edges(self) -> NDArray[np.float64]:
+        """(n − 1, 2, 3): every edge as (parent pose, child pose)."""
+        idx = np.arange(1, self.n)
+        return np.stack([self.q[self.parent[idx]], self.q[idx]], axis=1)
+
+
+@dataclass
+class RRTResult:
+    """One RRT-Connect run: success, path, both trees, and counts."""
+
+    success: bool
+    reason: str
+    path: tuple[Pose, ...]
+    start_tree: Tree
+    goal_tree: Tree
+    meet: tuple[float, float, float] | None
+    iterations: int
+    collision_checks: int
+    time_s: float
+    events: list[tuple[str, int]] = field(default_factory=list)
+
+
+def interpolate(
+    a: NDArray[np.float64], b: NDArray[np.float64], w: float, resolution: float
+) -> NDArray[np.float64]:
+    """Poses from a to b (both included) at most ``resolution`` apart in the metric."""
+    d = b - a
+    d[2] = float(wrap(d[2]))
+    dist = math.sqrt(d[0] ** 2 + d[1] ** 2 + (w * d[2]) ** 2)
+    n = max(1, math.ceil(dist / resolution))
+    t = np.linspace(0.0, 1.0, n + 1)[:, None]
+    out = a + t * d
+    out[:, 2] = wrap(out[:, 2])
+    return np.asarray(out, dtype=np.float64)
+
+
+def plan_path(
+    start: Pose, goal: Pose, *, collision_fn: CollisionFn, bounds: Bounds,
+    rng: np.random.Generator, weight: float = 1.0, step: float = 1.0, resolution: float = 0.1,
+    max_iterations: int = 5000, time_limit: float = 10.0, shortcut: int = 0,
+) -> RRTResult:
+    """RRT-Connect between two SE(2) poses (Kuffner & LaValle 2000; paper Sec. IV-A).
+
+    Parameters
+    ----------
+    collision_fn
+        ``poses (N, 3) -> (N,)`` booleans, True where the robot collides.
+    bounds
+        (xmin, ymin, xmax, ymax) for uniform position samples; θ is uniform in [−π, π).
+    weight
+        ``w`` in the metric √(dx² + dy² + (w·dθ)²).
+    step
+        The longest edge an extension adds.
+    resolution
+        Edge checking resolution in the metric: every edge is checked at poses at most this
+        far apart, in one call of ``collision_fn``.
+    max_iterations, time_limit
+        The budget; running out ends the search with ``success=False`` and a reason.
+    shortcut
+        Shortcut attempts on the found path (0 = none).
+    """
+    t0 = time.perf_counter()
+    qs = np.array([start.x, start.y, start.theta], dtype=float)
+    qg = np.array([goal.x, goal.y, goal.theta], dtype=float)
+    checks = 0
+    ends = collision_fn(np.stack([qs, qg]))
+    checks += 2
+    ta, tb = Tree(qs), Tree(qg)
+    events: list[tuple[str, int]] = []
+    if ends[0] or ends[1]:
+        which = "start" if ends[0] else "goal"
+        return RRTResult(False, f"the {which} pose is in collision", (), ta, tb, None, 0, checks,
+                         time.perf_counter() - t0, events)
+    x0, y0, x1, y1 = bounds
+
+    def steer(tree: Tree, i: int, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], bool]:
+        near = tree.q[i]
+        d = q - near
+        d[2] = float(wrap(d[2]))
+        dist = math.sqrt(d[0] ** 2 + d[1] ** 2 + (weight * d[2]) ** 2)
+        if dist <= step:
+            return q.copy(), True
+        new = near + d * (step / dist)
+        new[2] = float(wrap(new[2]))
+        return new, False
+
+    def extend(tree: Tree, q: NDArray[np.float64]) -> tuple[str, int]:
+        nonlocal checks
+        i = tree.nearest(q, weight)
+        new, reached = steer(tree, i, q)
+        edge = interpolate(tree.q[i], new, weight, resolution)
+        checks += len(edge) - 1
+        if collision_fn(edge[1:]).any():
+            return "trapped", -1
+        j = tree.add(new, i)
+        return ("reached" if reached else "advanced"), j
+
+    def connect(tree: Tree, q: NDArray[np.float64]) -> tuple[str, int]:
+        status, j = "advanced", -1
+        while status == "advanced":
+            status, k = extend(tree, q)
+            if k >= 0:
+                j = k
+        return status, j
+
+    swapped = False
+    for it in range(1, max_iterations + 1):
+        if time.perf_counter() - t0 > time_limit:
+            return RRTResult(False, f"time limit of {time_limit:g} s reached", (), *_order(ta, tb, swapped),
+                             None, it - 1, checks, time.perf_counter() - t0, events)
+        q = np.array([rng.uniform(x0, x1), rng.uniform(y0, y1), rng.uniform(-math.pi, math.pi)])
+        status, j = extend(ta, q)
+        events.append(("extend", int(swapped)))
+        if status != "trapped":
+            status2, k = connect(tb, ta.q[j])
+            events.append(("connect", int(not swapped)))
+            if status2 == "reached":
+                a_branch, b_branch = ta.branch(j), tb.branch(k)
+                start_side, goal_side = (b_branch, a_branch) if swapped else (a_branch, b_branch)
+                poses = np.array(start_side + goal_side[::-1][1:])
+                if shortcut:
+                    poses, extra = _shortcut(poses, collision_fn, rng, weight, resolution, shortcut)
+                    checks += extra
+                meet = tuple(float(v) for v in ta.q[j])
+                events.append(("met", it))
+                st, gt = _order(ta, tb, swapped)
+                return RRTResult(True, "path found", tuple(Pose(*map(float, p)) for p in poses), st, gt,
+                                 (meet[0], meet[1], meet[2]), it, checks, time.perf_counter() - t0, events)
+        ta, tb = tb, ta
+        swapped = not swapped
+    st, gt = _order(ta, tb, swapped)
+    return RRTResult(False, f"no path within {max_iterations} iterations", (), st, gt, None,
+                     max_iterations, checks, time.perf_counter() - t0, events)
+
+
+def _order(ta: Tree, tb: Tree, swapped: bool) -> tuple[Tree, Tree]:
+    return (tb, ta) if swapped else (ta, tb)
+
+
+def _shortcut(
+    poses: NDArray[np.float64], collision_fn: CollisionFn, rng: np.random.Generator, w: float,
+    resolution: float, attempts: int,
+) -> tuple[NDArray[np.float64], int]:
+    checks = 0
+    for _ in range(attempts):
+        if len(poses) < 3:
+            break
+        i, j = sorted(rng.choice(len(poses), size=2, replace=False))
+        if j - i < 2:
+            continue
+        edge = interpolate(poses[i], poses[j], w, resolution)
+        checks += len(edge)
+        if not collision_fn(edge).any():
+            poses = np.concatenate([poses[: i + 1], poses[j:]])
+    return poses, checks
+
+
+@dataclass
+class ShrinkAttempt:
+    """One rung of the shrink ladder: the body's scale (sides) and its RRT-Connect run."""
+
+    scale: float
+    area_ratio: float
+    result: RRTResult
+
+
+@dataclass
+class ShrinkResult:
+    success: bool
+    reason: str
+    path: tuple[Pose, ...]
+    scale: float
+    attempts: list[ShrinkAttempt]
+
+
+def shrink_scales(min_area: float = 0.05, factor: float = 0.9) -> list[float]:
+    """Side scales of the shrink ladder: area 1, 0.9, 0.81, … down to ``min_area``, then 0."""
+    scales, area = [], 1.0
+    while area >= min_area - 1e-12:
+        scales.append(math.sqrt(area))
+        area *= factor
+    return [*scales, 0.0]
+
+
+def shrinking_rrt(
+    start: Pose, goal: Pose, *, collision_fn_for: Callable[[float], CollisionFn], bounds: Bounds,
+    rng: np.random.Generator, weight: float, scales: list[float] | None = None,
+    max_iterations: int = 2000, time_limit: float = 2.0, deadline: float | None = None,
+    **kw: float,
+) -> ShrinkResult:
+    """The paper's shrinking loop (Sec. IV-A): full size, then area ×0.9 per attempt, a point last.
+
+    ``collision_fn_for(scale)`` gives the collision check of the body scaled by ``scale``.
+    Each attempt has its own budget; ``deadline`` (a ``time.perf_counter()`` value) ends the
+    whole ladder.
+    """
+    attempts: list[ShrinkAttempt] = []
+    for s in scales if scales is not None else shrink_scales():
+        limit = time_limit
+        if deadline is not None:
+            limit = min(limit, deadline - time.perf_counter())
+            if limit <= 0:
+                return ShrinkResult(False, "time limit reached while shrinking", (), s, attempts)
+        res = plan_path(start, goal, collision_fn=collision_fn_for(s), bounds=bounds, rng=rng,
+                        weight=weight, max_iterations=max_iterations, time_limit=limit, **kw)  # type: ignore[arg-type]
+        attempts.append(ShrinkAttempt(s, s * s, res))
+        if res.success:
+            return ShrinkResult(True, f"path found at {s * s:.0%} of the body's area", res.path, s, attempts)
+    return ShrinkResult(False, "no path even for a point robot", (), 0.0, attempts)
