@@ -45,11 +45,20 @@ def _check_output(path: str, suffixes: Sequence[str] | None = None, option: str 
     if suffixes is not None and out.suffix.lower() not in suffixes:
         raise UsageError(path, option, f"must end in {' or '.join(suffixes)}")
     parent = out.parent if str(out.parent) else Path(".")
-    if not parent.is_dir():
-        raise UsageError(path, option, f"folder {str(parent)!r} does not exist")
-    if out.is_dir():
-        raise UsageError(path, option, "is a folder, not a file")
+    try:
+        if not parent.is_dir():
+            raise UsageError(path, option, f"folder {str(parent)!r} does not exist")
+        if out.is_dir():
+            raise UsageError(path, option, "is a folder, not a file")
+    except OSError as exc:
+        raise UsageError(path, option, f"is not a usable file name ({exc.strerror})") from None
     return out
+
+
+def _check_seed(seed: int, source: str = "namo-edu") -> int:
+    if seed < 0:
+        raise UsageError(source, "--seed", f"must be ≥ 0, got {seed}")
+    return seed
 
 
 def _write_figure(fig: Any, out: Path) -> None:
@@ -68,6 +77,7 @@ def cmd_scenario(args: argparse.Namespace) -> int:
     from . import scenarios
 
     out = _check_output(args.output, (".json",))
+    _check_seed(args.seed)
     if args.scene:
         scene = scenarios.TEACHING_SCENES[args.scene]()
     else:
@@ -120,6 +130,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     scene = load_scenario(args.scenario)
     out = _check_output(args.output, (".json",))
     trace_out = _check_output(args.trace, (".json",), "--trace") if args.trace else None
+    _check_seed(args.seed, args.scenario)
     if args.planner not in PLANNERS:
         raise PlanError(args.scenario, "--planner",
                         f"unknown planner {args.planner!r} (known: {', '.join(PLANNERS)})")
@@ -133,10 +144,13 @@ def cmd_plan(args: argparse.Namespace) -> int:
     except SearchOptionError as exc:
         raise UsageError(args.scenario, "--" + exc.field.replace("_", "-"), exc.problem) from None
     result = plan(scene, args.planner, args.seed, settings)
+    if trace_out is not None:  # the trace first: a failure then leaves no plan behind
+        try:
+            result.trace.save(trace_out)
+        except OSError as exc:
+            raise UsageError(str(trace_out), "--trace", f"cannot be written ({exc.strerror})") from None
     try:
         save_plan(result, out)
-        if trace_out is not None:
-            result.trace.save(trace_out)
     except OSError as exc:
         raise UsageError(str(out), "-o", f"cannot be written ({exc.strerror})") from None
     st = result.stats

@@ -97,13 +97,27 @@ def clearing_distance(
     if overlap_area(poly, region) <= AREA_EPS:
         return 0.0
     ux, uy = math.cos(angle), math.sin(angle)
-    lo, hi = 0.0, cap
-    if overlap_area(shapely.affinity.translate(poly, ux * hi, uy * hi), region) > AREA_EPS:
+
+    def overlaps(t: float) -> bool:
+        moved = shapely.affinity.translate(poly, ux * t, uy * t)
+        return bool(overlap_area(moved, region) > AREA_EPS)
+
+    # Step forward to the first clear sample (a footprint need not be convex), then bisect.
+    minx, miny, maxx, maxy = poly.bounds
+    step = max(1e-3, 0.25 * min(maxx - minx, maxy - miny))
+    lo, hi = 0.0, math.nan
+    t = 0.0
+    while t < cap:
+        t = min(cap, t + step)
+        if not overlaps(t):
+            hi = t
+            break
+        lo = t
+    if math.isnan(hi):
         return cap
-    for _ in range(30):
+    for _ in range(40):
         mid = 0.5 * (lo + hi)
-        moved = shapely.affinity.translate(poly, ux * mid, uy * mid)
-        if overlap_area(moved, region) > AREA_EPS:
+        if overlaps(mid):
             lo = mid
         else:
             hi = mid

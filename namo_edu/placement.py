@@ -110,7 +110,8 @@ def _convolve(grid: NDArray[np.float64], mask: NDArray[np.float64]) -> NDArray[n
     f = np.fft.rfft2(grid, (sh, sw)) * np.fft.rfft2(mask[::-1, ::-1], (sh, sw))
     full = np.fft.irfft2(f, (sh, sw))
     oy, ox = mh // 2, mw // 2
-    return np.asarray(full[oy:oy + gh, ox:ox + gw], dtype=np.float64)
+    # The map counts cells: round away the FFT's noise, so a clear placement reads exactly 0.
+    return np.asarray(np.rint(full[oy:oy + gh, ox:ox + gw]), dtype=np.float64)
 
 
 def candidate_angles(path: PathSpec, room: Room, step: float = math.radians(2.0)) -> NDArray[np.float64]:
@@ -120,9 +121,14 @@ def candidate_angles(path: PathSpec, room: Room, step: float = math.radians(2.0)
     span_min = (x1 - x0 - 2 * ZONE) / path.length
     if span_min > 1.0:
         return np.zeros(0)
-    lim = math.acos(max(span_min, 0.0)) if span_max >= 1.0 else 0.0
-    n = int(lim / step)
-    return np.asarray(np.arange(-n, n + 1) * step, dtype=np.float64)
+    lo = math.acos(min(span_max, 1.0))  # below this the path is longer than the room
+    hi = math.acos(max(span_min, 0.0))  # beyond this its ends miss the zones
+    k0, k1 = math.ceil(lo / step - 1e-9), int(hi / step + 1e-9)
+    if k1 < k0:
+        return np.zeros(0)
+    ks = np.arange(k0, k1 + 1)
+    angles = np.concatenate([-ks[::-1], ks]) if k0 > 0 else np.concatenate([-ks[:0:-1], ks])
+    return np.asarray(angles * step, dtype=np.float64)
 
 
 def overlap_maps(

@@ -42,6 +42,8 @@ from .rrt import CollisionFn, ShrinkAttempt, Tree, plan_path, shrink_scales, shr
 from .trace import SearchTrace
 
 PLANNERS = ("rrt", "straight", "mincol")
+FOOTPRINT_STEP = 0.1  # the swept body is the union of the body at poses this close (cm) ...
+FOOTPRINT_ANGLE = math.radians(2.0)  # ... and this close in heading
 
 
 class PlanError(NamoError):
@@ -284,6 +286,9 @@ def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> Plan
         for depth in range(settings.max_level + 1):
             rounds = depth
             trace.emit("depth", depth=depth)
+            # Candidate paths: repeated shrinking runs, tried in order of how much the
+            # full-size body swept along them overlaps (the minimal collision path first).
+            candidates = []
             for i in range(settings.samples):
                 sh = shrinking_rrt(
                     scenario.start, scenario.goal, collision_fn_for=for_scale, rng=rng,
@@ -299,33 +304,39 @@ def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> Plan
                 rung = ladder.index(sh.scale)
                 shrink_steps = max(shrink_steps, rung)
                 first_rung = rung  # later candidates start where this one found a path
-                poses = densify(sh.path, 0.25, math.radians(5.0))
-                fp = swept_body(poses, scenario.robot).simplify(0.005)
-                on = search.overlap(start, search.region(fp))
+                poses = densify(sh.path, FOOTPRINT_STEP, FOOTPRINT_ANGLE)
+                fp = swept_body(poses, scenario.robot)
+                rid = search.region(fp)
+                on = search.overlap(start, rid)
+                area = sum(fp.intersection(shapely.Polygon(v)).area for v in scenario.polygons(start))
+                candidates.append((len(on), area, i, sh, poses, fp, on))
+            candidates.sort(key=lambda c: (c[0], c[1], c[2]))
+            for _n, area, i, sh, poses, fp, on in candidates:
                 trace.emit("placement", index=i, depth=depth, scale=sh.scale, objects=list(on),
-                           path=[p.as_list() for p in sh.path])
-                if not on:
-                    success, path, final = True, sh.path, start
-                    break
-                if depth == 0:
+                           overlap=area, path=[p.as_list() for p in sh.path])
+                if depth == 0 and on:
                     continue
                 fixed = [o for o in on if not scenario.obstacle(o).movable]
                 if fixed:
                     trace.emit("pruned", placement=i, reason=f"the path overlaps {', '.join(fixed)}, "
                                "which cannot be pushed")
                     continue
-                order = _order_along(scenario, start, poses)
-                res = search.clear_footprint(start, fp, depth, i, order=order)
-                if not res.success:
-                    continue
+                state: WorldState = start
+                plan_pushes: tuple[PlannedPush, ...] = ()
+                if on:
+                    res = search.clear_footprint(start, fp, depth, i,
+                                                 order=_order_along(scenario, start, poses))
+                    if not res.success:
+                        continue
+                    state, plan_pushes = res.state, res.pushes
                 # The full-size robot drives the path: re-check it against the final state.
                 dense = densify(sh.path, 0.05, math.radians(2.0))
-                hits = CollisionChecker(scenario, res.state).collides(
+                hits = CollisionChecker(scenario, state).collides(
                     np.array([p.as_list() for p in dense]), scenario.robot.length, scenario.robot.width)
                 if hits.any():
                     trace.emit("pruned", placement=i, reason="the full-size robot still collides on the path")
                     continue
-                success, pushes, final, path = True, res.pushes, res.state, sh.path
+                success, pushes, final, path = True, plan_pushes, state, sh.path
                 break
             if success:
                 break

@@ -148,30 +148,48 @@ def _convex_overlap(a: tuple[Point, ...], b: tuple[Point, ...]) -> bool:
 
 
 def _sample_end_pose(
-    scene: Scenario, rng: np.random.Generator, xlo: float, xhi: float, n: int = 4000
+    scene: Scenario, rng: np.random.Generator, xlo: float, xhi: float, batch: int = 4000,
+    batches: int = 25,
 ) -> Pose:
     """A start or goal pose with x in [xlo, xhi], any y and θ, the body inside the room.
 
     Prefers a pose whose full-size body touches no object; where none exists, one whose
-    centre is free (design §1).
+    centre is free (design §1). Headings are drawn only where the body can fit in the zone
+    (near a wall only a roughly upright body does), in batches until a free pose turns up.
     """
     x0, y0, x1, y1 = scene.room
-    q = np.column_stack([
-        rng.uniform(xlo, xhi, n), rng.uniform(y0, y1, n), rng.uniform(-math.pi, math.pi, n)
-    ])
-    checker = CollisionChecker(scene, scene.initial_state())
     r = scene.robot
-    c, s = np.abs(np.cos(q[:, 2])), np.abs(np.sin(q[:, 2]))
-    ex = 0.5 * (r.length * c + r.width * s)
-    ey = 0.5 * (r.length * s + r.width * c)
-    fits = (q[:, 0] - ex >= x0) & (q[:, 0] + ex <= x1) & (q[:, 1] - ey >= y0) & (q[:, 1] + ey <= y1)
-    free = fits & ~checker.collides(q, r.length, r.width)
-    centre_free = fits & ~checker.collides(q, 0.0, 0.0)
-    for mask in (free, centre_free, fits):
-        idx = np.flatnonzero(mask)
-        if idx.size:
-            x, y, th = q[idx[0]]
-            return Pose(float(x), float(y), float(th))
+    grid = np.linspace(-math.pi, math.pi, 3601)[:-1]
+    ex_grid = 0.5 * (r.length * np.abs(np.cos(grid)) + r.width * np.abs(np.sin(grid)))
+    lo = np.maximum(xlo, x0 + ex_grid)
+    hi = np.minimum(xhi, x1 - ex_grid)
+    ok = np.flatnonzero(hi >= lo)
+    if ok.size == 0:
+        raise ScenarioError(scene.name, "start/goal", "no pose in the zone fits the robot in the room")
+    checker = CollisionChecker(scene, scene.initial_state())
+    fallback: Pose | None = None
+    for _ in range(batches):
+        k = ok[rng.integers(ok.size, size=batch)]
+        th = grid[k] + rng.uniform(0.0, grid[1] - grid[0], size=batch)
+        c, s = np.abs(np.cos(th)), np.abs(np.sin(th))
+        ex = 0.5 * (r.length * c + r.width * s)
+        ey = 0.5 * (r.length * s + r.width * c)
+        xmin = np.maximum(xlo, x0 + ex)
+        xs = rng.uniform(xmin, np.maximum(np.minimum(xhi, x1 - ex), xmin))
+        ys = rng.uniform(y0 + ey, np.maximum(y1 - ey, y0 + ey))
+        q = np.column_stack([xs, ys, th])
+        fits = (xs - ex >= x0) & (xs + ex <= x1) & (ys - ey >= y0) & (ys + ey <= y1)
+        free = np.flatnonzero(fits & ~checker.collides(q, r.length, r.width))
+        if free.size:
+            x, y, t = q[free[0]]
+            return Pose(float(x), float(y), float(t))
+        if fallback is None:
+            centre = np.flatnonzero(fits & ~checker.collides(q, 0.0, 0.0))
+            if centre.size:
+                x, y, t = q[centre[0]]
+                fallback = Pose(float(x), float(y), float(t))
+    if fallback is not None:
+        return fallback
     raise ScenarioError(scene.name, "start/goal", "no pose in the zone fits the robot in the room")
 
 

@@ -32,6 +32,7 @@ from .model import (
     Pose,
     Scenario,
     parse_json_text,
+    polygon_signed_area,
     read_text,
     rectangle,
 )
@@ -104,9 +105,13 @@ def check_plan_document(data: Any, scenario: Scenario, source: str = "<plan>") -
     finals = data["final_obstacles"]
     if not isinstance(finals, list):
         raise PlanFileError(source, "final_obstacles", "must be a list")
+    seen: set[str] = set()
     for i, o in enumerate(finals):
         if not isinstance(o, dict) or not isinstance(o.get("name"), str):
             raise PlanFileError(source, f"final_obstacles[{i}].name", "must be a string")
+        if o["name"] in seen:
+            raise PlanFileError(source, f"final_obstacles[{i}].name", f"{o['name']!r} is listed twice")
+        seen.add(o["name"])
         _points(o.get("vertices"), source, f"final_obstacles[{i}].vertices")
     if "corridor" in data:
         c = data["corridor"]
@@ -142,9 +147,11 @@ def _rigid_problem(original: Obstacle, final: list[Point]) -> str | None:
             if abs(da - db) > 1e-6 * max(1.0, da):
                 return (f"{original.name} changed shape (its vertices {i}-{j} are "
                         f"{db:.6f} apart, not {da:.6f})")
-    sa = shapely.Polygon(a).area
-    if abs(shapely.Polygon(final).area - sa) > 1e-6 * max(1.0, sa):
+    sa, sf = polygon_signed_area(a), polygon_signed_area(final)
+    if abs(abs(sf) - abs(sa)) > 1e-6 * max(1.0, abs(sa)):
         return f"{original.name} changed area"
+    if sa * sf < 0:
+        return f"{original.name} was mirrored: a rigid motion keeps the order of its vertices"
     return None
 
 
@@ -268,7 +275,7 @@ def _corridor_problems(scenario: Scenario, c: dict[str, Any], obstacles: list[sh
 def _ends_problems(c: dict[str, Any], path: list[list[float]]) -> list[str]:
     """A straight-line plan's robot path is the corridor's two ends (design §4.2)."""
     if not path:
-        return []
+        return ["robot_path is missing: a straight-line plan gives the corridor's two ends"]
     cx, cy, a, h = float(c["center"][0]), float(c["center"][1]), float(c["angle"]), float(c["length"]) / 2
     want = [(cx - math.cos(a) * h, cy - math.sin(a) * h), (cx + math.cos(a) * h, cy + math.sin(a) * h)]
     got = [(float(q[0]), float(q[1])) for q in path]

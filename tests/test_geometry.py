@@ -3,9 +3,11 @@ clearing distances and swept regions.
 
 The reference for :class:`CollisionChecker` is independent of the package: the robot
 rectangle is built here from its pose, and shapely decides. An overlap area above 1e-9 cm²
-is a collision; a rectangle that the room box does not cover is a collision. Cases where
-the two tolerances (the checker's 1e-9 cm penetration, the reference's area) disagree by
-construction are knife edges and are filtered out with ``assume``.
+is a collision (for a point robot: lying inside an object by at least 1e-7 cm); a
+rectangle that the room box does not cover is a collision. Poses where the two tolerances
+(the checker's 1e-9 cm penetration, the reference's areas) can disagree by construction are
+knife edges and are dropped: overlap areas in (1e-12, 1e-6) cm², a rectangle within 1e-7 cm
+of a wall, a point within (1e-12, 1e-7) cm of an object's boundary.
 """
 
 from __future__ import annotations
@@ -117,7 +119,7 @@ def check_against_reference(
 # ---------------------------------------------------------------------------- strategies
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def paper_scene(clutter: float, seed: int, layout: str, rotation: float) -> Scenario:
     return scenarios.paper_room(clutter, seed, layout=layout, rotation=rotation)  # type: ignore[arg-type]
 
@@ -442,7 +444,9 @@ def test_robot_body(x: float, y: float, th: float, length: float, width: float,
     along = np.asarray(body.exterior.coords) @ u
     assert along.max() - along.min() == pytest.approx(length * scale, rel=1e-9)
     ref = Polygon(corners(x, y, th, length * scale, width * scale))
-    assert body.symmetric_difference(ref).area < 1e-9
+    # Same rectangle. (Not by symmetric_difference: GEOS 3.14 overlays of two copies of a
+    # polygon that differ by 1e-16 sometimes come out empty.)
+    assert body.hausdorff_distance(ref) < 1e-9
 
 
 def test_robot_body_default_spec_area() -> None:
@@ -471,7 +475,7 @@ def test_swept_body_of_a_straight_translation(x: float, y: float, th: float, d: 
     assert region.area == pytest.approx(want, rel=1e-9, abs=1e-9)
     # It is exactly the band (the convex hull of the first and last bodies).
     band = shapely.union_all([robot_body(poses[0], robot), robot_body(poses[-1], robot)])
-    assert region.symmetric_difference(band.convex_hull).area < 1e-7
+    assert region.hausdorff_distance(band.convex_hull) < 1e-7
 
 
 def test_swept_body_single_pose_and_scale() -> None:
@@ -612,12 +616,6 @@ def test_clearing_distance_leaves_the_region(angle: float, side: float, cap: flo
         assert before.intersection(region).area > AREA_EPS or back == 0.0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="clearing_distance bisects on [0, cap]; for a non-convex region (e.g. a swept "
-    "RRT footprint) whose overlap is zero at cap it finds a later exit, not the first one "
-    "(returns ~6 here, expected ~2)",
-)
 def test_clearing_distance_first_exit_of_a_non_convex_region() -> None:
     # Two bands y in [0, 2] and [4, 6]; the unit square at y in [0, 1] pushed up leaves the
     # region first at d = 2 (push termination rule 2 stops the push there) and re-enters it
