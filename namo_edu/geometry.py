@@ -182,7 +182,7 @@ class CollisionChecker:
     >>> from namo_edu import scenarios
     >>> scene = scenarios.fig3_scene()
     >>> checker = CollisionChecker(scene, scene.initial_state())
-    >>> checker.collides(np.array([[1.5, 3.0, 0.0], [6.0, 6.0, 0.0]]), 1.0, 1.0).tolist()
+    >>> checker.collides(np.array([[1.5, 1.0, 0.0], [6.0, 4.0, 0.0]]), 1.0, 1.0).tolist()
     [False, True]
     """
 

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 import shapely
 
-from .geometry import CollisionChecker, path_ends, straight_path, swept_body
+from .geometry import CollisionChecker, overlapping, path_ends, straight_path, swept_body
 from .model import (
     PLAN_FORMAT,
     NamoError,
@@ -187,8 +187,10 @@ class _Stop(Exception):
 # ---------------------------------------------------------------------------- RRT planners
 
 
-def _collision_fn_for(scenario: Scenario, state: WorldState) -> Callable[[float], CollisionFn]:
-    checker = CollisionChecker(scenario, state)
+def _collision_fn_for(
+    scenario: Scenario, state: WorldState, ignore: tuple[str, ...] = ()
+) -> Callable[[float], CollisionFn]:
+    checker = CollisionChecker(scenario, state, ignore=ignore)
     r = scenario.robot
 
     def for_scale(s: float) -> CollisionFn:
@@ -273,7 +275,12 @@ def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> Plan
     search = PushSearch(scenario, world.simulate_push, settings, trace, budget)
     start = scenario.initial_state()
     trace.state_id(start)
-    for_scale = _collision_fn_for(scenario, start)
+    # Objects under the full-size body at the start or the goal are part of the footprint
+    # whatever the path (design §2.5): the shrunk body's RRT does not avoid them.
+    ends = shapely.union_all([shapely.Polygon(rectangle(p, scenario.robot.length, scenario.robot.width))
+                              for p in (scenario.start, scenario.goal)])
+    at_ends = overlapping(scenario, start, ends)
+    for_scale = _collision_fn_for(scenario, start, at_ends)
     ladder = shrink_scales() if settings.shrink else [1.0]
     first_rung = 0
     reason = f"no plan up to IDBFS depth {settings.max_level} with {settings.samples} paths per depth"

@@ -17,6 +17,7 @@ import math
 from typing import Literal
 
 import numpy as np
+import shapely
 
 from .geometry import CollisionChecker
 from .model import Obstacle, Point, Pose, Room, Scenario, ScenarioError, rectangle
@@ -167,7 +168,8 @@ def _sample_end_pose(
     if ok.size == 0:
         raise ScenarioError(scene.name, "start/goal", "no pose in the zone fits the robot in the room")
     checker = CollisionChecker(scene, scene.initial_state())
-    fallback: Pose | None = None
+    objects = shapely.union_all([shapely.Polygon(o.vertices) for o in scene.obstacles])
+    fallback: list[tuple[float, float, float]] = []
     for _ in range(batches):
         k = ok[rng.integers(ok.size, size=batch)]
         th = grid[k] + rng.uniform(0.0, grid[1] - grid[0], size=batch)
@@ -183,13 +185,15 @@ def _sample_end_pose(
         if free.size:
             x, y, t = q[free[0]]
             return Pose(float(x), float(y), float(t))
-        if fallback is None:
+        if len(fallback) < 2000:
             centre = np.flatnonzero(fits & ~checker.collides(q, 0.0, 0.0))
-            if centre.size:
-                x, y, t = q[centre[0]]
-                fallback = Pose(float(x), float(y), float(t))
-    if fallback is not None:
-        return fallback
+            fallback.extend((float(q[k, 0]), float(q[k, 1]), float(q[k, 2]))
+                            for k in centre[: 2000 - len(fallback)])
+    if fallback:
+        # No free body: of the poses whose centre is free, the one that overlaps least.
+        bodies = [shapely.Polygon(rectangle(Pose(*f), r.length, r.width)) for f in fallback]
+        areas = shapely.area(shapely.intersection(bodies, objects))
+        return Pose(*fallback[int(np.argmin(areas))])
     raise ScenarioError(scene.name, "start/goal", "no pose in the zone fits the robot in the room")
 
 

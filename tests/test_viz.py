@@ -20,9 +20,9 @@ from matplotlib.patches import FancyArrowPatch, PathPatch, Polygon  # noqa: E402
 from matplotlib.text import Text  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from namo_edu import scenarios, viz  # noqa: E402
+from namo_edu import viz  # noqa: E402
 from namo_edu.geometry import straight_path  # noqa: E402
-from namo_edu.model import Push, PushOutcome, Scenario, rectangle  # noqa: E402
+from namo_edu.model import Obstacle, Pose, Push, PushOutcome, Scenario, rectangle  # noqa: E402
 from namo_edu.physics import World  # noqa: E402
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -50,9 +50,19 @@ def assert_same_points(got: list[tuple[float, float]], want) -> None:  # noqa: A
         assert gx == pytest.approx(wx, abs=1e-9) and gy == pytest.approx(wy, abs=1e-9)
 
 
+def viz_scene() -> Scenario:
+    """A fixed scene for these tests (the first version of the Fig. 3 teaching scene)."""
+    def sq(name: str, x: float, y: float, side: float = 2.5) -> Obstacle:
+        return Obstacle(name, rectangle(Pose(x, y), side, side))
+
+    objects = (sq("o11", 12.5, 6.3), sq("o13", 6.0, 5.8), sq("o12", 3.0, 10.0), sq("o14", 15.5, 2.0))
+    return Scenario("fig3", (0.0, 0.0, 19.0, 12.0), objects, Pose(1.5, 6.0, math.pi / 2),
+                    Pose(17.5, 6.0, math.pi / 2))
+
+
 @pytest.fixture(scope="module")
 def scene() -> Scenario:
-    return scenarios.fig3_scene()
+    return viz_scene()
 
 
 @pytest.fixture(scope="module")
@@ -63,7 +73,7 @@ def push_o13_east(scene: Scenario) -> PushOutcome:
 
 @pytest.fixture(scope="module")
 def path_region():  # noqa: ANN201
-    return straight_path((9.5, 6.0), 0.0, scenarios.fig3_scene().path)
+    return straight_path((9.5, 6.0), 0.0, viz_scene().path)
 
 
 # ---------------------------------------------------------------------------- the outcomes used
