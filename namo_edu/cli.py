@@ -138,6 +138,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
         max_level=args.max_level, samples=args.samples, directions=args.directions,
         pushes_per_object=args.pushes_per_object, time_limit=args.time_limit,
         max_pushes=args.max_pushes, push_distance=args.push_distance,
+        rrt_iterations=args.rrt_iterations, rrt_attempt_time=args.rrt_attempt_time,
+        shrink=not args.no_shrink,
     )
     try:
         settings.check(args.scenario)
@@ -345,7 +347,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     pl = sub.add_parser("plan", help="plan a path and its pushes; write a plan file")
     pl.add_argument("scenario")
-    pl.add_argument("--planner", default="straight", help="straight (rrt and mincol: see issue 4)")
+    pl.add_argument("--planner", default="straight", help="rrt, straight or mincol")
     pl.add_argument("--seed", type=int, default=0)
     pl.add_argument("-o", "--output", required=True)
     pl.add_argument("--trace", help="also write the search trace (JSON)")
@@ -356,6 +358,10 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--pushes-per-object", type=int, help="k (default: objects on the path)")
     pl.add_argument("--max-pushes", type=int, default=500_000, help="budget of simulated pushes")
     pl.add_argument("--push-distance", type=float, default=10.0, help="cap of one push (cm)")
+    pl.add_argument("--rrt-iterations", type=int, default=3000, help="RRT-Connect iterations per attempt")
+    pl.add_argument("--rrt-attempt-time", type=float, default=30.0,
+                    help="seconds per shrink attempt (a safety net; attempts end by iterations)")
+    pl.add_argument("--no-shrink", action="store_true", help="mincol without the shrinking loop")
     pl.set_defaults(func=cmd_plan)
 
     va = sub.add_parser("validate", help="re-check a plan file independently")

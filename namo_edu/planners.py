@@ -232,7 +232,9 @@ def plan_rrt(scenario: Scenario, seed: int, settings: SearchSettings) -> PlanRes
     trace.state_id(start)
     t0 = time.perf_counter()
     col = _collision_fn_for(scenario, start)(1.0)
-    iterations = max(settings.rrt_iterations, 1)
+    # The baseline gets the whole time limit: narrow passages (the 18 % room's bands are
+    # 0.02 cm wider than the body's diagonal) take tens of thousands of iterations.
+    iterations = max(settings.rrt_iterations, 1_000_000)
     res = plan_path(scenario.start, scenario.goal, collision_fn=col, rng=rng,
                     max_iterations=iterations, time_limit=settings.time_limit,
                     **_rrt_kwargs(scenario, settings))

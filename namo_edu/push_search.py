@@ -65,7 +65,7 @@ class SearchSettings:
     max_pushes: int = 500_000
     push_distance: float = 10.0
     rrt_iterations: int = 3000
-    rrt_attempt_time: float = 2.0
+    rrt_attempt_time: float = 30.0  # a safety net: attempts end by iterations, so seeds replay
     rrt_step: float = 1.0
     rrt_resolution: float = 0.1
     shortcut: int = 200

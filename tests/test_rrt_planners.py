@@ -1,0 +1,74 @@
+"""The ``rrt`` baseline and the ``mincol`` minimal collision planner (design §2.5):
+plans that the independent validator accepts, and the same plan for the same seed."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from namo_edu import scenarios
+from namo_edu.planners import PlanResult, plan, plan_to_dict
+from namo_edu.push_search import SearchSettings
+from namo_edu.validate import check_plan_document, validate_plan
+
+FAST = SearchSettings(samples=3, max_level=1, time_limit=20.0, rrt_iterations=1500,
+                      shortcut=50)
+
+
+def validated(result: PlanResult) -> bool:
+    doc = check_plan_document(plan_to_dict(result), result.scenario)
+    report = validate_plan(result.scenario, doc)
+    assert report.ok, report.problems
+    return True
+
+
+def test_rrt_baseline_plans_a_collision_free_path_at_18_percent() -> None:
+    scene = scenarios.paper_room(0.18, 0)
+    result = plan(scene, "rrt", 0, time_limit=20.0)
+    assert result.success and not result.pushes
+    assert result.robot_path[0] == scene.start and result.robot_path[-1] == scene.goal
+    assert result.final_state == scene.initial_state()
+    assert validated(result)
+
+
+def test_rrt_baseline_fails_where_the_start_overlaps_objects() -> None:
+    scene = scenarios.paper_room(0.43, 0)  # no free start pose exists at 43 %
+    result = plan(scene, "rrt", 0, time_limit=5.0)
+    assert (result.success, result.reason) == (False, "the start pose is in collision")
+    assert plan_to_dict(result)["stats"]["reason"] == "the start pose is in collision"
+
+
+@pytest.mark.parametrize(("clutter", "seed"), [(0.18, 1), (0.18, 6), (0.43, 3)])
+def test_mincol_plans_pass_the_validator(clutter: float, seed: int) -> None:
+    scene = scenarios.paper_room(clutter, seed)
+    result = plan(scene, "mincol", seed, FAST)
+    if result.success:  # every success must survive the independent check
+        assert validated(result)
+        assert result.robot_path[0] == scene.start and result.robot_path[-1] == scene.goal
+    else:
+        assert result.reason
+
+
+def test_mincol_shrinks_and_pushes_at_43_percent() -> None:
+    scene = scenarios.paper_room(0.43, 3)
+    result = plan(scene, "mincol", 3, FAST)
+    assert result.success, result.reason
+    assert result.pushes, "at 43 % the full-size path cannot be free"
+    assert validated(result)
+    shrink = [ev for ev in result.trace.events if ev.kind == "shrink"]
+    assert shrink and shrink[0].data["scale"] == 1.0
+    assert result.trace.rrt[0]["start_tree"]["q"][0] == pytest.approx(scene.start.as_list(), abs=1e-5)
+
+
+def test_mincol_same_seed_same_plan_and_trace() -> None:
+    scene = scenarios.paper_room(0.43, 3)
+    a, b = plan(scene, "mincol", 3, FAST), plan(scene, "mincol", 3, FAST)
+
+    def timeless(r: PlanResult) -> dict[str, object]:
+        d = plan_to_dict(r)
+        d["stats"] = {k: v for k, v in d["stats"].items() if k not in ("time_s", "physics_time_s")}
+        return d
+
+    assert timeless(a) == timeless(b)
+    assert json.dumps(a.trace.to_dict()) == json.dumps(b.trace.to_dict())
