@@ -231,27 +231,30 @@ class CollisionChecker:
             return hit
         xy = q[:, :2]
         # Broad phase: bounding circles.
-        d = np.linalg.norm(xy[:, None, :] - self._center[None, :, :], axis=-1)
-        near = d < self._radius[None, :] + math.hypot(hl, hw) + tol
+        dx = xy[:, 0:1] - self._center[None, :, 0]
+        dy = xy[:, 1:2] - self._center[None, :, 1]
+        reach = self._radius[None, :] + math.hypot(hl, hw) + tol
+        near = dx * dx + dy * dy < reach * reach
         if not near.any():
             return hit
         n_idx, m_idx = np.nonzero(near)
-        ca, sa = c[n_idx], s[n_idx]
+        ca, sa = c[n_idx, None], s[n_idx, None]
         verts = self._verts[m_idx]  # (P, k, 2)
-        rel = verts - xy[n_idx, None, :]
+        rx = verts[..., 0] - xy[n_idx, 0:1]
+        ry = verts[..., 1] - xy[n_idx, 1:2]
         # Axes of the rectangle.
-        p1 = rel[..., 0] * ca[:, None] + rel[..., 1] * sa[:, None]
-        p2 = -rel[..., 0] * sa[:, None] + rel[..., 1] * ca[:, None]
-        sep = (p1.min(axis=1) >= hl - tol) | (p1.max(axis=1) <= -hl + tol)
-        sep |= (p2.min(axis=1) >= hw - tol) | (p2.max(axis=1) <= -hw + tol)
+        p1 = rx * ca + ry * sa
+        p2 = ry * ca - rx * sa
+        sep = (p1.min(axis=1) >= hl - tol) | (p1.max(axis=1) <= tol - hl)
+        sep |= (p2.min(axis=1) >= hw - tol) | (p2.max(axis=1) <= tol - hw)
         # Edge normals of the polygon.
         nrm = self._normals[m_idx]  # (P, k, 2)
-        centre_proj = np.einsum("pkd,pd->pk", nrm, xy[n_idx])
-        ext = hl * np.abs(nrm[..., 0] * ca[:, None] + nrm[..., 1] * sa[:, None])
-        ext += hw * np.abs(-nrm[..., 0] * sa[:, None] + nrm[..., 1] * ca[:, None])
+        nx, ny = nrm[..., 0], nrm[..., 1]
+        centre_proj = nx * xy[n_idx, 0:1] + ny * xy[n_idx, 1:2]
+        ext = hl * np.abs(nx * ca + ny * sa) + hw * np.abs(ny * ca - nx * sa)
         sep |= ((centre_proj - ext >= self._nmax[m_idx] - tol)
                 | (centre_proj + ext <= self._nmin[m_idx] + tol)).any(axis=1)
         collide = np.zeros(q.shape[0], dtype=bool)
-        np.logical_or.at(collide, n_idx, ~sep)
+        collide[n_idx[~sep]] = True
         hit |= collide
         return hit

@@ -56,7 +56,7 @@ class Tree:
 
     def nearest(self, q: NDArray[np.float64], w: float) -> int:
         d = self.q[: self.n] - q
-        d[:, 2] = wrap(d[:, 2]) * w
+        d[:, 2] = ((d[:, 2] + math.pi) % (2 * math.pi) - math.pi) * w
         return int(np.argmin(np.einsum("ij,ij->i", d, d)))
 
     def branch(self, i: int) -> list[NDArray[np.float64]]:
@@ -94,13 +94,17 @@ def interpolate(
 ) -> NDArray[np.float64]:
     """Poses from a to b (both included) at most ``resolution`` apart in the metric."""
     d = b - a
-    d[2] = float(wrap(d[2]))
+    d[2] = _wrap1(float(d[2]))
     dist = math.sqrt(d[0] ** 2 + d[1] ** 2 + (w * d[2]) ** 2)
     n = max(1, math.ceil(dist / resolution))
-    t = np.linspace(0.0, 1.0, n + 1)[:, None]
+    t = (np.arange(n + 1, dtype=np.float64) / n)[:, None]
     out = a + t * d
-    out[:, 2] = wrap(out[:, 2])
-    return np.asarray(out, dtype=np.float64)
+    out[:, 2] = (out[:, 2] + math.pi) % (2 * math.pi) - math.pi
+    return out
+
+
+def _wrap1(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 def plan_path(
@@ -145,12 +149,12 @@ def plan_path(
     def steer(tree: Tree, i: int, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], bool]:
         near = tree.q[i]
         d = q - near
-        d[2] = float(wrap(d[2]))
+        d[2] = _wrap1(float(d[2]))
         dist = math.sqrt(d[0] ** 2 + d[1] ** 2 + (weight * d[2]) ** 2)
         if dist <= step:
             return q.copy(), True
         new = near + d * (step / dist)
-        new[2] = float(wrap(new[2]))
+        new[2] = _wrap1(float(new[2]))
         return new, False
 
     def extend(tree: Tree, q: NDArray[np.float64]) -> tuple[str, int]:
