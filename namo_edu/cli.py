@@ -165,6 +165,37 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return EXIT_FAILED
 
 
+def cmd_table(args: argparse.Namespace) -> int:
+    """Table I (paper Sec. V): trials × clutter levels × planners, resumable."""
+    import dataclasses
+
+    from . import experiments as ex
+
+    base = ex.preset("quick" if args.quick else "paper")
+    planners = args.planners.split(",") if args.planners else list(base.planners)
+    clutter = [float(c) for c in args.clutter.split(",")] if args.clutter else list(base.clutter)
+    n_trials = args.trials if args.trials is not None else base.n_trials
+    ablations = ["none", *args.ablations.split(",")] if args.ablations else list(base.ablations)
+    settings = base.settings
+    changes = {k: v for k, v in (("max_level", args.max_level), ("samples", args.samples),
+                                 ("directions", args.directions), ("time_limit", args.time_limit))
+               if v is not None}
+    settings = dataclasses.replace(settings, **changes)
+    try:
+        settings.check("namo-edu table")
+    except NamoError as exc:
+        raise UsageError("namo-edu table", "--" + exc.field.replace("_", "-"), exc.problem) from None
+    if args.jobs < 1:
+        raise UsageError("namo-edu table", "--jobs", f"must be ≥ 1, got {args.jobs}")
+    trial_list = ex.trials(planners, clutter, n_trials, args.layout, ablations)
+    run = ex.run_table(trial_list, settings, args.output, jobs=args.jobs, progress=not args.no_progress)
+    written = ex.write_report(run.rows, args.output, settings)
+    ok = sum(1 for r in run.rows if r["success"])
+    print(f"{len(run.rows)} trials ({run.ran} run now, {run.skipped} already done), {ok} successes; "
+          f"wrote {', '.join(str(p) for p in written.values())} and {args.output}/results.jsonl")
+    return EXIT_OK
+
+
 def cmd_validate(args: argparse.Namespace) -> int:
     from .validate import load_plan, validate_plan
 
@@ -331,7 +362,7 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--clutter", type=float, default=0.37, help="object area / room area (0.37 or 37)")
     sc.add_argument("--seed", type=int, default=0)
     sc.add_argument("--layout", choices=("grid", "scatter"), default="grid")
-    sc.add_argument("--jitter", default="1,0", help="x,y jitter as fractions of the cell slack")
+    sc.add_argument("--jitter", default="0.5,0", help="x,y jitter as fractions of the cell slack")
     sc.add_argument("--rotation", type=float, default=0.0, help="max random rotation (rad)")
     sc.add_argument("--scene", choices=("fig3", "fig4"), help="a teaching scene instead")
     sc.add_argument("-o", "--output", required=True)
@@ -358,11 +389,27 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--pushes-per-object", type=int, help="k (default: objects on the path)")
     pl.add_argument("--max-pushes", type=int, default=500_000, help="budget of simulated pushes")
     pl.add_argument("--push-distance", type=float, default=10.0, help="cap of one push (cm)")
-    pl.add_argument("--rrt-iterations", type=int, default=3000, help="RRT-Connect iterations per attempt")
+    pl.add_argument("--rrt-iterations", type=int, default=1500, help="RRT-Connect iterations per attempt")
     pl.add_argument("--rrt-attempt-time", type=float, default=30.0,
                     help="seconds per shrink attempt (a safety net; attempts end by iterations)")
     pl.add_argument("--no-shrink", action="store_true", help="mincol without the shrinking loop")
     pl.set_defaults(func=cmd_plan)
+
+    ta = sub.add_parser("table", help="reproduce the paper's Table I (resumable)")
+    ta.add_argument("--trials", type=int, help="trials per clutter level (paper: 10)")
+    ta.add_argument("--clutter", help="comma-separated levels, e.g. 18,37,43,49,56")
+    ta.add_argument("--planners", help="comma-separated: rrt,straight,mincol")
+    ta.add_argument("--layout", choices=("grid", "scatter"), default="grid")
+    ta.add_argument("--ablations", help="also run: no-level2,no-shrink,no-idbfs")
+    ta.add_argument("--jobs", type=int, default=1, help="worker processes")
+    ta.add_argument("--quick", action="store_true", help="2 trials at 18 and 37 %% with small settings")
+    ta.add_argument("--max-level", type=int, help="L_max (paper: 3)")
+    ta.add_argument("--samples", type=int, help="footprint samples per IDBFS depth (paper: 20)")
+    ta.add_argument("--directions", type=int, help="push directions (paper: 24)")
+    ta.add_argument("--time-limit", type=float, help="seconds per trial")
+    ta.add_argument("--no-progress", action="store_true", help="no progress bar")
+    ta.add_argument("-o", "--output", default="results", help="output folder (default results/)")
+    ta.set_defaults(func=cmd_table)
 
     va = sub.add_parser("validate", help="re-check a plan file independently")
     va.add_argument("scenario")

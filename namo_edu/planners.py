@@ -127,7 +127,7 @@ def plan_straight(scenario: Scenario, seed: int, settings: SearchSettings) -> Pl
         if not maps.valid.any():
             reason = "the straight path cannot join the start and goal zones in this room"
             raise _Stop
-        for depth in range(settings.max_level + 1):
+        for depth in settings.depths():
             rounds = depth
             trace.emit("depth", depth=depth)
             placements = sample_placements(scenario, start, settings.samples, rng, maps=maps)
@@ -292,7 +292,7 @@ def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> Plan
     shrink_steps = 0
     rounds = 0
     try:
-        for depth in range(settings.max_level + 1):
+        for depth in settings.depths():
             rounds = depth
             trace.emit("depth", depth=depth)
             # Candidate paths: repeated shrinking runs, tried in order of how much the

@@ -54,7 +54,10 @@ class SearchSettings:
     ``max_level`` is L_max; ``samples`` the footprint samples per IDBFS depth;
     ``directions`` the push directions (24: π/12 apart); ``pushes_per_object`` is k (None:
     the number of objects initially on the footprint, Sec. III); ``time_limit`` (s) and
-    ``max_pushes`` are the budget; ``push_distance`` caps each push (rule 3).
+    ``max_pushes`` are the budget; ``push_distance`` caps each push (rule 3). The RRT
+    settings serve the ``rrt`` and ``mincol`` planners; ``shrink`` and ``idbfs`` switch the
+    shrinking loop and the iterative deepening off ("break it" ablations): without IDBFS
+    only the depth ``max_level`` is searched.
     """
 
     max_level: int = 3
@@ -64,12 +67,17 @@ class SearchSettings:
     time_limit: float = 120.0
     max_pushes: int = 500_000
     push_distance: float = 10.0
-    rrt_iterations: int = 3000
+    rrt_iterations: int = 1500
     rrt_attempt_time: float = 30.0  # a safety net: attempts end by iterations, so seeds replay
     rrt_step: float = 1.0
     rrt_resolution: float = 0.1
     shortcut: int = 200
     shrink: bool = True
+    idbfs: bool = True
+
+    def depths(self) -> range:
+        """The IDBFS depth limits to search, in order (Sec. IV-C)."""
+        return range(self.max_level + 1) if self.idbfs else range(self.max_level, self.max_level + 1)
 
     def check(self, source: str = "options") -> None:
         if self.max_level < 0:

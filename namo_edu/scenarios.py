@@ -41,7 +41,7 @@ def paper_room(
     seed: int = 0,
     *,
     layout: Layout = "grid",
-    jitter: tuple[float, float] = (1.0, 0.0),
+    jitter: tuple[float, float] = (0.5, 0.0),
     rotation: float = 0.0,
     name: str | None = None,
 ) -> Scenario:
@@ -55,7 +55,11 @@ def paper_room(
         Seeds every random choice (jitter, rotation, scatter, start and goal).
     layout
         ``"grid"``: one square per cell of a 4 (x) × 5 (y) grid, offset inside its cell by
-        ``jitter`` (fractions of the cell's slack in x and y). ``"scatter"``: the grid
+        ``jitter`` (fractions of the cell's slack in x and y). The default jitters x by half
+        the slack and keeps the rows aligned: the free bands between rows then turn the
+        full-size body at 18 % only, the paper's RRT-Connect column (design §1), and a
+        square keeps enough room from a side wall for the 4 cm pusher to push it along the
+        wall ("near evenly distributed", Sec. V). ``"scatter"``: the grid
         shaken at random (Monte-Carlo moves that keep every square inside the room and off
         the others), so no straight band stays free.
     rotation
@@ -190,10 +194,23 @@ def _sample_end_pose(
             fallback.extend((float(q[k, 0]), float(q[k, 1]), float(q[k, 2]))
                             for k in centre[: 2000 - len(fallback)])
     if fallback:
-        # No free body: of the poses whose centre is free, the one that overlaps least.
+        # No free body found: look around the poses that overlap least (free poses can be
+        # rare, in small pockets); else the pose whose centre is free that overlaps least.
         bodies = [shapely.Polygon(rectangle(Pose(*f), r.length, r.width)) for f in fallback]
         areas = shapely.area(shapely.intersection(bodies, objects))
-        return Pose(*fallback[int(np.argmin(areas))])
+        order = np.argsort(areas, kind="stable")
+        for k in order[:50]:
+            q = np.asarray(fallback[int(k)]) + rng.normal(0.0, [0.3, 0.3, 0.08], size=(400, 3))
+            c, s_ = np.abs(np.cos(q[:, 2])), np.abs(np.sin(q[:, 2]))
+            ex = 0.5 * (r.length * c + r.width * s_)
+            ey = 0.5 * (r.length * s_ + r.width * c)
+            fits = (q[:, 0] >= xlo) & (q[:, 0] <= xhi) & (q[:, 0] - ex >= x0) & (q[:, 0] + ex <= x1)
+            fits &= (q[:, 1] - ey >= y0) & (q[:, 1] + ey <= y1)
+            free = np.flatnonzero(fits & ~checker.collides(q, r.length, r.width))
+            if free.size:
+                x, y, t = q[free[0]]
+                return Pose(float(x), float(y), float(t))
+        return Pose(*fallback[int(order[0])])
     raise ScenarioError(scene.name, "start/goal", "no pose in the zone fits the robot in the room")
 
 
