@@ -187,8 +187,17 @@ def cmd_table(args: argparse.Namespace) -> int:
         raise UsageError("namo-edu table", "--" + exc.field.replace("_", "-"), exc.problem) from None
     if args.jobs < 1:
         raise UsageError("namo-edu table", "--jobs", f"must be ≥ 1, got {args.jobs}")
-    trial_list = ex.trials(planners, clutter, n_trials, args.layout, ablations)
-    run = ex.run_table(trial_list, settings, args.output, jobs=args.jobs, progress=not args.no_progress)
+    options = {"planners": "--planners", "clutter": "--clutter", "n_trials": "--trials",
+               "ablations": "--ablations", "out_dir": "-o"}
+    try:
+        trial_list = ex.trials(planners, clutter, n_trials, args.layout, ablations)
+        run = ex.run_table(trial_list, settings, args.output, jobs=args.jobs,
+                           progress=not args.no_progress)
+    except ex.ExperimentError as exc:
+        if exc.field not in options:
+            raise
+        source = args.output if exc.field == "out_dir" else "namo-edu table"
+        raise UsageError(source, options[exc.field], exc.problem) from None
     written = ex.write_report(run.rows, args.output, settings)
     ok = sum(1 for r in run.rows if r["success"])
     print(f"{len(run.rows)} trials ({run.ran} run now, {run.skipped} already done), {ok} successes; "
