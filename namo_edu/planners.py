@@ -100,6 +100,20 @@ def _settings_dict(s: SearchSettings) -> dict[str, Any]:
     return {k: getattr(s, k) for k in s.__dataclass_fields__}
 
 
+def _push_planning(
+    scenario: Scenario, planner: str, seed: int, settings: SearchSettings
+) -> tuple[np.random.Generator, SearchTrace, Budget, PushSearch, WorldState]:
+    """What a push planner's run needs: its rng, trace, budget, search (on a live world)."""
+    from .physics import World
+
+    trace = SearchTrace(scenario.name, planner)
+    budget = Budget(settings.time_limit, settings.max_pushes)
+    search = PushSearch(scenario, World(scenario).simulate_push, settings, trace, budget)
+    start = scenario.initial_state()
+    trace.state_id(start)
+    return np.random.default_rng(seed), trace, budget, search, start
+
+
 def plan_straight(scenario: Scenario, seed: int, settings: SearchSettings) -> PlanResult:
     """The straight-line push planner (Sec. IV-A, IV-C).
 
@@ -108,15 +122,7 @@ def plan_straight(scenario: Scenario, seed: int, settings: SearchSettings) -> Pl
     with that depth limit clears its objects sub-goal by sub-goal. The first plan found
     is returned, so plans with fewer levels win.
     """
-    from .physics import World
-
-    rng = np.random.default_rng(seed)
-    trace = SearchTrace(scenario.name, "straight")
-    budget = Budget(settings.time_limit, settings.max_pushes)
-    world = World(scenario)
-    search = PushSearch(scenario, world.simulate_push, settings, trace, budget)
-    start = scenario.initial_state()
-    trace.state_id(start)
+    rng, trace, budget, search, start = _push_planning(scenario, "straight", seed, settings)
     maps = overlap_maps(scenario, start)
     path = scenario.path
     reason = f"no plan up to IDBFS depth {settings.max_level} with {settings.samples} samples per depth"
@@ -268,15 +274,7 @@ def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> Plan
     path; the full-size robot path is then re-checked against the final state. The first
     plan found is returned.
     """
-    from .physics import World
-
-    rng = np.random.default_rng(seed)
-    trace = SearchTrace(scenario.name, "mincol")
-    budget = Budget(settings.time_limit, settings.max_pushes)
-    world = World(scenario)
-    search = PushSearch(scenario, world.simulate_push, settings, trace, budget)
-    start = scenario.initial_state()
-    trace.state_id(start)
+    rng, trace, budget, search, start = _push_planning(scenario, "mincol", seed, settings)
     # Objects under the full-size body at the start or the goal are part of the footprint
     # whatever the path (design §2.5): the shrunk body's RRT does not avoid them.
     ends = shapely.union_all([shapely.Polygon(rectangle(p, scenario.robot.length, scenario.robot.width))

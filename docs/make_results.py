@@ -1,0 +1,80 @@
+"""Write ``docs/results.md`` from the saved runs in ``docs/results/<layout>/results.jsonl``.
+
+The runs themselves come from ``namo-edu table --trials 10 --jobs 2 -o docs/results/<layout>
+[--layout scatter]``; this script only reads them, so the page always shows what was
+measured. Run: ``python docs/make_results.py``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from namo_edu import experiments as ex
+
+HERE = Path(__file__).resolve().parent
+RUNS = HERE / "results"
+
+INTRO = """\
+# Results: Table I reproduced
+
+The paper's Table I counts successful plans out of 10 trials per clutter level for the
+collision-free RRT-Connect baseline, the straight-line push planner and the minimal
+collision push planner (Sec. V). Below are our runs with the paper's parameters (L_max 3,
+20 samples per IDBFS depth, 24 push directions) for both room layouts of design §1, each
+produced by one command and re-checked plan by plan by the independent validator.
+
+```bash
+namo-edu table --trials 10 --jobs 2 -o docs/results/grid
+namo-edu table --trials 10 --jobs 2 --layout scatter -o docs/results/scatter
+python docs/make_results.py
+```
+"""
+
+ACCOUNT = """\
+## Where and why our numbers differ from the paper's
+
+* **The rooms are not the paper's rooms.** The paper gives the room (38 × 19 cm), the 20
+  squares, their side per clutter level and "near evenly distributed"; everything else —
+  where exactly the squares sit, where start and goal are — is ours (design §1). The
+  `grid` layout keeps the rows aligned: its free bands between rows are 7.6 − side cm
+  high, enough to turn the 4.5 × 2.25 body only at 18 %, which is what makes the RRT
+  column match. From 37 % on no start pose in the first 2 cm of x leaves the full-size
+  body free at all, so the baseline fails at once ("the start pose is in collision").
+* **The straight-line planner needs no push in the grid layout.** A 1.5 cm corridor always
+  fits in a free band between two rows, so it succeeds at every level with zero pushes —
+  more than the paper's 10/4/0/0/0. The `scatter` layout shakes the grid so that no band
+  stays free; there pushing is what clears the corridor, and the planner still does better
+  than the paper's: with our push simulation and pruned means-end search a few pushes
+  usually suffice.
+* **The minimal collision planner.** Objects under the full-size body at the start and at
+  the goal are part of the footprint whatever the path, so the shrinking RRT-Connect does
+  not avoid them; its path is then usually found at full size, and the push planner clears
+  the objects at both ends. It fails where such an object sits against a wall so that the
+  4 cm pusher, which may not overlap a wall (design §1), cannot be placed to push it
+  along the wall, or where the search runs out of its time budget.
+* **Physics.** pymunk (Chipmunk) instead of Box2D, floor friction by joints, our own
+  termination rules; a push runs 10 cm at most. Different engines settle differently.
+* **Budget.** Each trial has a time limit (see the parameters in each table); a trial
+  that runs out of it is a failure.
+"""
+
+
+def main() -> None:
+    parts = [INTRO]
+    for layout in ("grid", "scatter"):
+        path = RUNS / layout / "results.jsonl"
+        if not path.exists():
+            parts.append(f"## Layout `{layout}`\n\n(not run yet)\n")
+            continue
+        rows = ex.load_rows(path)
+        table = (RUNS / layout / "table.md").read_text(encoding="utf-8")
+        body = table.split("\n", 1)[1].lstrip() if table.startswith("# ") else table
+        parts.append(f"## Layout `{layout}`\n\n{len(rows)} trials.\n\n{body}\n"
+                     f"![success rate, layout {layout}](results/{layout}/success.png)\n")
+    parts.append(ACCOUNT)
+    (HERE / "results.md").write_text("\n".join(parts), encoding="utf-8")
+    print(f"wrote {HERE / 'results.md'}")
+
+
+if __name__ == "__main__":
+    main()
