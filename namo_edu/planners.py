@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 import shapely
+from numpy.typing import NDArray
 
 from .geometry import CollisionChecker, overlapping, path_ends, straight_path, swept_body
 from .model import (
@@ -241,9 +242,17 @@ def plan_rrt(scenario: Scenario, seed: int, settings: SearchSettings) -> PlanRes
     # The baseline gets the whole time limit: narrow passages (the 18 % room's bands are
     # 0.02 cm wider than the body's diagonal) take tens of thousands of iterations.
     iterations = max(settings.rrt_iterations, 1_000_000)
+    checker = CollisionChecker(scenario, start)
+    r = scenario.robot
+
+    def dense_free(poses: NDArray[np.float64]) -> bool:
+        """The path checked as densely as the validator checks it (0.05 cm, 2°)."""
+        path = densify(tuple(Pose(*map(float, q)) for q in poses), 0.05, math.radians(2.0))
+        return not checker.collides(np.array([p.as_list() for p in path]), r.length, r.width).any()
+
     res = plan_path(scenario.start, scenario.goal, collision_fn=col, rng=rng,
                     max_iterations=iterations, time_limit=settings.time_limit,
-                    **_rrt_kwargs(scenario, settings))
+                    path_fn=dense_free, **_rrt_kwargs(scenario, settings))
     _record_attempts(trace, 0, 0, [ShrinkAttempt(1.0, 1.0, res)])
     reason = res.reason if not res.success else "collision-free path found"
     trace.emit("plan", success=res.success, reason=reason, pushes=0)

@@ -111,6 +111,7 @@ def plan_path(
     start: Pose, goal: Pose, *, collision_fn: CollisionFn, bounds: Bounds,
     rng: np.random.Generator, weight: float = 1.0, step: float = 1.0, resolution: float = 0.1,
     max_iterations: int = 5000, time_limit: float = 10.0, shortcut: int = 0,
+    path_fn: Callable[[NDArray[np.float64]], bool] | None = None,
 ) -> RRTResult:
     """RRT-Connect between two SE(2) poses (Kuffner & LaValle 2000; paper Sec. IV-A).
 
@@ -131,6 +132,9 @@ def plan_path(
         The budget; running out ends the search with ``success=False`` and a reason.
     shortcut
         Shortcut attempts on the found path (0 = none).
+    path_fn
+        A last check of a whole path (poses (N, 3) → acceptable), e.g. a denser collision
+        check than the edges get; a path it rejects is dropped and the search goes on.
     """
     t0 = time.perf_counter()
     qs = np.array([start.x, start.y, start.theta], dtype=float)
@@ -194,6 +198,11 @@ def plan_path(
                 if shortcut:
                     poses, extra = _shortcut(poses, collision_fn, rng, weight, resolution, shortcut)
                     checks += extra
+                if path_fn is not None and not path_fn(poses):
+                    events.append(("rejected", it))
+                    ta, tb = tb, ta
+                    swapped = not swapped
+                    continue
                 meet = tuple(float(v) for v in ta.q[j])
                 events.append(("met", it))
                 st, gt = _order(ta, tb, swapped)

@@ -32,6 +32,16 @@ def test_rrt_baseline_plans_a_collision_free_path_at_18_percent() -> None:
     assert validated(result)
 
 
+@pytest.mark.parametrize("seed", [6, 8])
+def test_rrt_paths_survive_the_validators_denser_check(seed: int) -> None:
+    # These rooms once gave paths whose edges, checked at the RRT's resolution, were free
+    # while the body clipped an object between the checked poses.
+    scene = scenarios.paper_room(0.18, seed)
+    result = plan(scene, "rrt", seed, time_limit=60.0)
+    assert result.success, result.reason
+    assert validated(result)
+
+
 def test_rrt_baseline_fails_where_the_start_overlaps_objects() -> None:
     scene = scenarios.paper_room(0.43, 0)  # no free start pose exists at 43 %
     result = plan(scene, "rrt", 0, time_limit=5.0)
