@@ -7,9 +7,11 @@ measured. Run: ``python docs/make_results.py``.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from namo_edu import experiments as ex
+from namo_edu.push_search import SearchSettings
 
 HERE = Path(__file__).resolve().parent
 RUNS = HERE / "results"
@@ -67,9 +69,15 @@ def main() -> None:
             parts.append(f"## Layout `{layout}`\n\n(not run yet)\n")
             continue
         rows = ex.load_rows(path)
+        settings = SearchSettings(**json.loads((RUNS / layout / "run.json").read_text())["settings"])
+        ex.write_report(rows, RUNS / layout, settings)  # also for a run still under way
         table = (RUNS / layout / "table.md").read_text(encoding="utf-8")
         body = table.split("\n", 1)[1].lstrip() if table.startswith("# ") else table
-        parts.append(f"## Layout `{layout}`\n\n{len(rows)} trials.\n\n{body}\n"
+        planned = 150
+        state = ("" if len(rows) >= planned else
+                 f" **Still running: {len(rows)} of {planned} trials so far**; the same "
+                 "command resumes it.")
+        parts.append(f"## Layout `{layout}`\n\n{len(rows)} trials.{state}\n\n{body}\n"
                      f"![success rate, layout {layout}](results/{layout}/success.png)\n")
     parts.append(ACCOUNT)
     (HERE / "results.md").write_text("\n".join(parts), encoding="utf-8")
