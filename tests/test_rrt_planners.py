@@ -49,7 +49,10 @@ def test_rrt_baseline_fails_where_the_start_overlaps_objects() -> None:
     assert plan_to_dict(result)["stats"]["reason"] == "the start pose is in collision"
 
 
-@pytest.mark.parametrize(("clutter", "seed"), [(0.18, 1), (0.18, 6), (0.37, 2), (0.37, 5), (0.43, 3), (0.49, 4), (0.56, 1)])
+ROOMS = [(0.18, 1), (0.18, 6), (0.37, 2), (0.37, 5), (0.43, 3), (0.49, 4), (0.56, 1)]
+
+
+@pytest.mark.parametrize(("clutter", "seed"), ROOMS)
 def test_mincol_plans_pass_the_validator(clutter: float, seed: int) -> None:
     scene = scenarios.paper_room(clutter, seed)
     result = plan(scene, "mincol", seed, FAST)
