@@ -489,7 +489,8 @@ class World:
                 frames.append(self._frame(n * s.dt, Pose(start.x + ux * d, start.y + uy * d, phi)))
         distance = min(cap, n * step_len)
         end_pusher = Pose(start.x + ux * distance, start.y + uy * distance, phi)
-        frames.append(self._frame(n * s.dt, end_pusher))
+        if frames[-1].t != n * s.dt:  # a capped push may have just recorded this step
+            frames.append(self._frame(n * s.dt, end_pusher))
 
         # Withdraw the pusher and let every body come to rest (the paper's condition 3).
         pusher.velocity = (0.0, 0.0)
