@@ -50,14 +50,25 @@ ACCOUNT = """\
   usually suffice.
 * **The minimal collision planner.** Objects under the full-size body at the start and at
   the goal are part of the footprint whatever the path, so the shrinking RRT-Connect does
-  not avoid them; its path is then usually found at full size, and the push planner clears
-  the objects at both ends. It fails where such an object sits against a wall so that the
-  4 cm pusher, which may not overlap a wall (design §1), cannot be placed to push it
-  along the wall, or where the search runs out of its time budget.
+  not avoid them; in the grid layout its path is then usually found at full size, and the
+  push planner only clears the objects at both ends — hence 10/10 up to 56 %, where the
+  paper reports 0/10. In the `scatter` layout the squares close the bands, the path needs
+  more shrinking and its full-size footprint overlaps more objects; the search fails more
+  often as clutter grows (all failures there: no plan up to IDBFS depth 3 with 20 paths
+  per depth), which is closer to the paper's trend. Failures come from objects that
+  cannot be moved off the footprint: boxed in by others, or against a wall where the 4 cm
+  pusher, which may not overlap a wall (design §1), cannot be placed behind them.
+* **The baseline in the scatter layout.** With the bands closed, RRT-Connect finds a
+  full-size path in half the 18 % rooms within its 120 s, and none above.
 * **Physics.** pymunk (Chipmunk) instead of Box2D, floor friction by joints, our own
   termination rules; a push runs 10 cm at most. Different engines settle differently.
 * **Budget.** Each trial has a time limit (see the parameters in each table); a trial
   that runs out of it is a failure.
+* **One code change during the runs.** The scatter run started before RRT-Connect's
+  last dense path check was added (a path whose body clipped an object between two
+  checked poses now sends the search on). The one row that change affects — the one whose
+  plan the validator rejected — was rerun with it; every other row is what the fixed
+  code gives too (it only acts when a path would be rejected).
 """
 
 
