@@ -79,10 +79,6 @@ def overlapping(scenario: Scenario, state: WorldState, region: BaseGeometry) -> 
     return tuple(out)
 
 
-def objects_overlap(a: Sequence[Point], b: Sequence[Point]) -> bool:
-    return overlap_area(Polygon(a), Polygon(b)) > AREA_EPS
-
-
 def swept_region(polygons: Iterable[Sequence[Point]]) -> BaseGeometry:
     """Convex hull of an object's poses along a straight push: the region it swept."""
     pts = [p for poly in polygons for p in poly]
@@ -165,11 +161,6 @@ def outside_distance(vertices: Sequence[Point], room: Room) -> float:
     """How far the polygon reaches outside the room (0 if inside)."""
     x0, y0, x1, y1 = room
     return max([0.0] + [max(x0 - x, x - x1, y0 - y, y - y1) for x, y in vertices])
-
-
-def inside_room(vertices: Sequence[Point], room: Room, tol: float = 1e-9) -> bool:
-    x0, y0, x1, y1 = room
-    return all(x0 - tol <= x <= x1 + tol and y0 - tol <= y <= y1 + tol for x, y in vertices)
 
 
 class CollisionChecker:

@@ -20,7 +20,7 @@ import numpy as np
 import shapely
 
 from .geometry import CollisionChecker
-from .model import Obstacle, Point, Pose, Room, Scenario, ScenarioError, rectangle
+from .model import Obstacle, Pose, Room, Scenario, ScenarioError, polygons_overlap, rectangle
 
 PAPER_CLUTTER = (0.18, 0.37, 0.43, 0.49, 0.56)
 PAPER_ROOM: Room = (0.0, 0.0, 19.0, 38.0)
@@ -138,18 +138,12 @@ def _scatter(
             if any(
                 abs(cx - centers[m][0]) < ext[k] + ext[m] + GAP
                 and abs(cy - centers[m][1]) < ext[k] + ext[m] + GAP
-                and _convex_overlap(cand, polys[m])
+                and polygons_overlap(cand, polys[m])
                 for m in range(n) if m != k
             ):
                 continue
             centers[k] = [float(cx), float(cy)]
             polys[k] = rectangle(Pose(cx, cy, angles[k]), side, side)
-
-
-def _convex_overlap(a: tuple[Point, ...], b: tuple[Point, ...]) -> bool:
-    from .model import polygons_overlap
-
-    return polygons_overlap(a, b)
 
 
 def _sample_end_pose(

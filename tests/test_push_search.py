@@ -11,6 +11,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
+from plan_helpers import timeless
 
 from namo_edu import scenarios
 from namo_edu.planners import PlanResult, plan, plan_to_dict
@@ -121,10 +122,6 @@ def test_same_seed_same_plan_and_same_trace() -> None:
     scene = scenarios.paper_room(0.43, 2, layout="scatter")
     a, b = plan(scene, "straight", 5), plan(scene, "straight", 5)
 
-    def timeless(r: PlanResult) -> dict[str, object]:
-        d = plan_to_dict(r)
-        d["stats"] = {k: v for k, v in d["stats"].items() if k not in ("time_s", "physics_time_s")}
-        return d
 
     assert timeless(a) == timeless(b)
     assert json.dumps(a.trace.to_dict()) == json.dumps(b.trace.to_dict())

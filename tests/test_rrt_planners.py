@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from plan_helpers import timeless
 
 from namo_edu import scenarios
 from namo_edu.planners import PlanResult, plan, plan_to_dict
@@ -78,10 +79,6 @@ def test_mincol_same_seed_same_plan_and_trace() -> None:
     scene = scenarios.paper_room(0.43, 3)
     a, b = plan(scene, "mincol", 3, FAST), plan(scene, "mincol", 3, FAST)
 
-    def timeless(r: PlanResult) -> dict[str, object]:
-        d = plan_to_dict(r)
-        d["stats"] = {k: v for k, v in d["stats"].items() if k not in ("time_s", "physics_time_s")}
-        return d
 
     assert timeless(a) == timeless(b)
     assert json.dumps(a.trace.to_dict()) == json.dumps(b.trace.to_dict())
