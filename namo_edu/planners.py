@@ -107,7 +107,7 @@ def _push_planning(
     """What a push planner's run needs: its rng, trace, budget, search (on a live world)."""
     from .physics import World
 
-    trace = SearchTrace(scenario.name, planner)
+    trace = SearchTrace(scenario.name, planner, scene=scenario)
     budget = Budget(settings.time_limit, settings.max_pushes)
     search = PushSearch(scenario, World(scenario).simulate_push, settings, trace, budget)
     start = scenario.initial_state()
@@ -234,7 +234,7 @@ def _tree_dict(tree: Tree, limit: int = 4000) -> dict[str, Any]:
 def plan_rrt(scenario: Scenario, seed: int, settings: SearchSettings) -> PlanResult:
     """The collision-free baseline: RRT-Connect with the full-size body, no pushes (Sec. V)."""
     rng = np.random.default_rng(seed)
-    trace = SearchTrace(scenario.name, "rrt")
+    trace = SearchTrace(scenario.name, "rrt", scene=scenario)
     start = scenario.initial_state()
     trace.state_id(start)
     t0 = time.perf_counter()

@@ -28,9 +28,13 @@ from .model import (
     NamoError,
     Point,
     Pose,
+    Scenario,
+    ScenarioError,
     WorldState,
     parse_json_text,
     read_text,
+    scenario_from_dict,
+    scenario_to_dict,
     write_json_atomic,
 )
 
@@ -93,7 +97,11 @@ class TraceEvent:
 
 @dataclass
 class SearchTrace:
-    """The record of one planner run; see the module docstring."""
+    """The record of one planner run; see the module docstring.
+
+    ``scene`` is the scenario searched (saved inside the trace file, so a trace alone is
+    enough to draw every step); ``scenario`` is its name.
+    """
 
     scenario: str = ""
     planner: str = ""
@@ -102,6 +110,7 @@ class SearchTrace:
     nodes: list[TraceNode] = field(default_factory=list)
     events: list[TraceEvent] = field(default_factory=list)
     rrt: list[dict[str, Any]] = field(default_factory=list)
+    scene: Scenario | None = None
     _state_index: dict[WorldState, int] = field(default_factory=dict, repr=False, compare=False)
 
     # ------------------------------------------------------------------ recording
@@ -176,6 +185,7 @@ class SearchTrace:
             "nodes": [_node_to_dict(n) for n in self.nodes],
             "events": [{"kind": e.kind, **e.data} for e in self.events],
             "rrt": self.rrt,
+            "scene": scenario_to_dict(self.scene) if self.scene is not None else None,
         }
 
     @classmethod
@@ -191,6 +201,10 @@ class SearchTrace:
             trace.events = [TraceEvent(str(e["kind"]), {k: v for k, v in e.items() if k != "kind"})
                             for e in data["events"]]
             trace.rrt = list(data.get("rrt", []))
+            if data.get("scene") is not None:
+                trace.scene = scenario_from_dict(data["scene"], f"{source}: scene")
+        except ScenarioError:
+            raise
         except (KeyError, TypeError, ValueError) as exc:
             raise TraceError(source, "", f"malformed trace ({exc!r})") from None
         trace._state_index = {s: i for i, s in enumerate(states)}
