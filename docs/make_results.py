@@ -28,8 +28,15 @@ produced by one command and re-checked plan by plan by the independent validator
 ```bash
 namo-edu table --trials 10 --jobs 2 -o docs/results/grid
 namo-edu table --trials 10 --jobs 2 --layout scatter -o docs/results/scatter
+namo-edu table --trials 50 --jobs 2 -o docs/results/grid50
 python docs/make_results.py
 ```
+
+The 50-trials-per-level run (`grid50`, seeds 0–49; its first ten rooms are the ten of
+`grid`) adds up to 61 minutes of planner time (about 31 minutes with two workers), run in
+pieces across two sessions: the same
+command resumes a run without redoing rows. The scatter layout at 50 per level would take
+over four hours here (its failing baseline rows run the full 120 s), so it is not run.
 """
 
 ACCOUNT = """\
@@ -58,6 +65,13 @@ ACCOUNT = """\
   per depth), which is closer to the paper's trend. Failures come from objects that
   cannot be moved off the footprint: boxed in by others, or against a wall where the 4 cm
   pusher, which may not overlap a wall (design §1), cannot be placed behind them.
+* **The baseline at 18 % in the 50-trial run: 42/50.** The eight failures (seeds 10, 17,
+  19, 20, 22, 24, 29, 30) all ran out of the 120 s time limit: the grid's bands are only
+  0.02 cm wider than the body's diagonal at 18 %, and RRT-Connect needs a lucky sample
+  sequence to thread them. The paper's 10/10 at 18 % matches our first ten seeds.
+* **mincol in the 50-trial run: 49/50 at 37 %, 48/50 at 56 %.** The three failures
+  (seed 13 at 37 %, seeds 41 and 42 at 56 %) tried every candidate path at every IDBFS
+  depth, each within 47 s: no candidate's footprint could be cleared.
 * **The baseline in the scatter layout.** With the bands closed, RRT-Connect finds a
   full-size path in half the 18 % rooms within its 120 s, and none above.
 * **Physics.** pymunk (Chipmunk) instead of Box2D, floor friction by joints, our own
@@ -74,7 +88,7 @@ ACCOUNT = """\
 
 def main() -> None:
     parts = [INTRO]
-    for layout in ("grid", "scatter"):
+    for layout, planned in (("grid", 150), ("scatter", 150), ("grid50", 750)):
         path = RUNS / layout / "results.jsonl"
         if not path.exists():
             parts.append(f"## Layout `{layout}`\n\n(not run yet)\n")
@@ -84,11 +98,11 @@ def main() -> None:
         ex.write_report(rows, RUNS / layout, settings)  # also for a run still under way
         table = (RUNS / layout / "table.md").read_text(encoding="utf-8")
         body = table.split("\n", 1)[1].lstrip() if table.startswith("# ") else table
-        planned = 150
         state = ("" if len(rows) >= planned else
                  f" **Still running: {len(rows)} of {planned} trials so far**; the same "
                  "command resumes it.")
-        parts.append(f"## Layout `{layout}`\n\n{len(rows)} trials.{state}\n\n{body}\n"
+        title = "`grid`, 50 trials per level" if layout == "grid50" else f"`{layout}`"
+        parts.append(f"## Layout {title}\n\n{len(rows)} trials.{state}\n\n{body}\n"
                      f"![success rate, layout {layout}](results/{layout}/success.png)\n")
     parts.append(ACCOUNT)
     (HERE / "results.md").write_text("\n".join(parts), encoding="utf-8")
