@@ -1,0 +1,500 @@
+"""What each step of a search trace means, in words: headers, narration, queue, markers.
+
+Every function here is a pure function of a :class:`~namo_edu.trace.SearchTrace` and a
+cursor (an event index); nothing imports matplotlib, ipywidgets or pymunk. The explorers
+in :mod:`namo_edu.widgets` show these texts beside the pictures of :mod:`namo_edu.views`,
+and the same sentences are the alt text of every exported step.
+
+The words are the paper's: footprint, sub-goal, Level 1 / Level 2, blocking object,
+shrink step, IDBFS depth (Sec. IV).
+
+Examples
+--------
+>>> from namo_edu.scenarios import fig4_scene
+>>> from namo_edu.planners import plan
+>>> trace = plan(fig4_scene(), "straight", seed=0).trace
+>>> k = next(trace.steps("blocker"))
+>>> narrate(trace, k)
+'Blocking object: o14 blocked o13 (node n6).'
+>>> step_info(trace, k).header
+'IDBFS depth 1 · sample 10 · sub-goal o13 · Level 1 · step 55/198'
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from .trace import SearchTrace, TraceEvent, TraceNode
+
+#: Timeline markers: event kind → (label, symbol). A ``level`` marker is only shown when
+#: the search goes past Level 1; ``plan`` only when a plan was found.
+MARKERS: dict[str, tuple[str, str]] = {
+    "depth": ("IDBFS depth raised", "▮"),
+    "blocker": ("blocking object found", "⊣"),
+    "level": ("level raised", "▲"),
+    "solved": ("sub-goal solved", "✓"),
+    "shrink": ("shrink step", "▽"),
+    "plan": ("plan found", "★"),
+}
+
+#: How a node's outcome is shown: tag text and icon (colour is added by the views).
+OUTCOMES: dict[str, tuple[str, str]] = {
+    "root": ("sub-goal", "◎"),
+    "solved": ("sub-goal solved", "✓"),
+    "subgoal": ("moved out of the way", "↷"),
+    "blocked": ("blocked", "⊣"),
+    "infeasible": ("infeasible", "✗"),
+    "capped": ("distance cap", "⋯"),
+    "failed": ("not enough", "○"),
+}
+
+
+def deg(angle: float | None) -> str:
+    """An angle in whole degrees in [0, 360), e.g. ``deg(math.pi / 2) == '90°'``.
+
+    Parameters
+    ----------
+    angle
+        Radians, or None.
+
+    Returns
+    -------
+    str
+        ``"90°"``, or ``"?"`` for None.
+
+    Examples
+    --------
+    >>> deg(-math.pi / 2)
+    '270°'
+    """
+    if angle is None:
+        return "?"
+    return f"{round(math.degrees(angle)) % 360}°"
+
+
+def outcome_of(node: TraceNode) -> str:
+    """The key of :data:`OUTCOMES` a node is shown with.
+
+    Parameters
+    ----------
+    node
+        A trace node.
+
+    Returns
+    -------
+    str
+        ``root``, ``solved``, ``subgoal`` (a Level-2 push that moved its object out of the
+        way), ``blocked``, ``infeasible``, ``capped`` or ``failed`` (the push ran but did
+        not solve anything, e.g. it left the region without lowering the overlap count).
+    """
+    if node.status == "root":
+        return "root"
+    if node.result in ("solved", "subgoal"):
+        return node.result
+    if node.status in ("blocked", "infeasible", "capped"):
+        return node.status
+    return "failed"
+
+
+def node_label(node: TraceNode) -> str:
+    """A short label: ``"n6 · L1 · o13 90° ⊣ o14"``.
+
+    Parameters
+    ----------
+    node
+        A trace node.
+
+    Returns
+    -------
+    str
+        Id, level, object and angle, the outcome icon and, if any, the blocking object.
+    """
+    if node.status == "root":
+        return f"n{node.id} · sub-goal {node.subgoal}"
+    icon = OUTCOMES[outcome_of(node)][1]
+    tail = f" {node.blocking}" if node.blocking else ""
+    return f"n{node.id} · L{node.level} · {node.object} {deg(node.angle)} {icon}{tail}"
+
+
+@dataclass(frozen=True, slots=True)
+class QueueItem:
+    """One entry of the BFS queue: push ``object`` from the state after ``node``."""
+
+    node: int
+    object: str
+    level: int
+
+    def label(self) -> str:
+        """``"o14 after n6 (L2)"``."""
+        return f"{self.object} after n{self.node} (L{self.level})"
+
+
+def queue_items(trace: SearchTrace, step: int) -> list[QueueItem]:
+    """The BFS queue after the event at ``step``, front first (Sec. IV-C).
+
+    Parameters
+    ----------
+    trace
+        The trace.
+    step
+        An event index.
+
+    Returns
+    -------
+    list of QueueItem
+        Retries of a Level-1 object after its blocker moved go to the front, new Level-k
+        tasks to the back, exactly as the search did.
+    """
+    queue: list[QueueItem] = []
+    for ev in trace.events[: step + 1]:
+        if ev.kind == "queued":
+            pos = ev.data.get("position")
+            item = QueueItem(int(ev.data["node"]), str(ev.data["object"]), int(ev.data["level"]))
+            queue.insert(len(queue) if pos is None else int(pos), item)
+        elif ev.kind == "expand":
+            n = int(ev.data["node"])
+            queue = [q for q in queue if q.node != n]
+        elif ev.kind in ("subgoal", "placement", "subgoal_failed"):
+            queue.clear()
+    return queue
+
+
+def _context(trace: SearchTrace, step: int) -> dict[str, object]:
+    """IDBFS depth, sample, sub-goal and level in force at ``step``."""
+    ctx: dict[str, object] = {}
+    for ev in trace.events[: step + 1]:
+        d = ev.data
+        if ev.kind == "depth":
+            ctx = {"depth": d["depth"]}
+        elif ev.kind == "placement":
+            ctx = {"depth": ctx.get("depth"), "sample": d["index"]}
+        elif ev.kind == "shrink":
+            ctx["sample"] = d["sample"]
+            ctx["scale"] = d["scale"]
+        elif ev.kind == "subgoal":
+            ctx["subgoal"] = d["object"]
+            ctx.pop("level", None)
+        elif ev.kind == "level":
+            ctx["level"] = d["level"]
+        elif ev.kind in ("expand", "push"):
+            n = ev.node
+            if n is not None:
+                level = trace.nodes[n].level if ev.kind == "push" else d.get("level")
+                if level:
+                    ctx["level"] = level
+        elif ev.kind == "subgoal_failed":
+            ctx.pop("level", None)
+    return ctx
+
+
+@dataclass(frozen=True, slots=True)
+class StepInfo:
+    """Everything said about one step: what the explorers show as text.
+
+    Attributes
+    ----------
+    step
+        The event index (0-based).
+    total
+        The number of events in the trace.
+    kind
+        The event kind (``push``, ``blocker``, ``queued``, …).
+    header
+        ``"IDBFS depth 2 · sample 3 · sub-goal o13 · Level 2 · step 17/64"``.
+    narration
+        One or two sentences saying what happened and why.
+    node
+        The node the step concerns (or the latest one before it), or None.
+    queue
+        The BFS queue after the step.
+    blocking
+        The blocking object reported at this step, if any.
+    chain
+        For a Level ≥ 2 push, the means-end chain: goal → blocked by → first move → retry.
+    """
+
+    step: int
+    total: int
+    kind: str
+    header: str
+    narration: str
+    node: TraceNode | None
+    queue: tuple[QueueItem, ...]
+    blocking: str | None
+    chain: str | None
+
+
+def step_info(trace: SearchTrace, step: int) -> StepInfo:
+    """The texts of one step (a pure function of the trace and the cursor).
+
+    Parameters
+    ----------
+    trace
+        The trace.
+    step
+        An event index, ``0 <= step < len(trace)``.
+
+    Returns
+    -------
+    StepInfo
+
+    Raises
+    ------
+    IndexError
+        If ``step`` is outside the trace.
+    """
+    if not 0 <= step < len(trace.events):
+        raise IndexError(f"step {step} is outside the trace (0 … {len(trace.events) - 1})")
+    ev = trace.events[step]
+    ctx = _context(trace, step)
+    parts = []
+    if ctx.get("depth") is not None:
+        parts.append(f"IDBFS depth {ctx['depth']}")
+    if ctx.get("sample") is not None:
+        parts.append(f"sample {ctx['sample']}")
+    if ctx.get("scale") is not None and ev.kind == "shrink":
+        parts.append(f"scale {float(ctx['scale']):.2f}")  # type: ignore[arg-type]
+    if ctx.get("subgoal") is not None:
+        parts.append(f"sub-goal {ctx['subgoal']}")
+    if ctx.get("level") is not None:
+        parts.append(f"Level {ctx['level']}")
+    parts.append(f"step {step + 1}/{len(trace.events)}")
+    node = trace.node_at(step)
+    blocking = None
+    if ev.kind == "blocker" and trace.nodes[int(ev.data["node"])].status == "blocked":
+        blocking = str(ev.data["object"])
+    chain = None
+    if ev.kind == "push" and ev.node is not None and trace.nodes[ev.node].level >= 2:
+        chain = means_end_chain(trace, trace.nodes[ev.node])
+    return StepInfo(step, len(trace.events), ev.kind, " · ".join(parts), narrate(trace, step),
+                    node, tuple(queue_items(trace, step)), blocking, chain)
+
+
+def means_end_chain(trace: SearchTrace, node: TraceNode) -> str:
+    """The means-end reading of a Level ≥ 2 node: goal → blocked by → first move → retry.
+
+    Parameters
+    ----------
+    trace
+        The trace holding ``node``.
+    node
+        A push node.
+
+    Returns
+    -------
+    str
+        E.g. ``"goal: clear o13 off the footprint → o13 at 90° blocked by o14 → first
+        move: o14 at 0° → retry o13"``.
+    """
+    path: list[TraceNode] = []
+    n: TraceNode | None = node
+    while n is not None and n.status != "root":
+        path.append(n)
+        n = trace.nodes[n.parent] if n.parent is not None else None
+    path.reverse()
+    out = [f"goal: clear {node.subgoal} off the footprint"]
+    for p in path:
+        if p is node:
+            break
+        if p.blocking and p.result == "failed":
+            out.append(f"{p.object} at {deg(p.angle)} blocked by {p.blocking}")
+        elif p.result == "subgoal":
+            out.append(f"{p.object} moved at {deg(p.angle)}")
+    out.append(f"first move: {node.object} at {deg(node.angle)}" if node.goal != node.object
+               else f"retry {node.object} at {deg(node.angle)}")
+    if node.goal != node.object:
+        out.append(f"retry {node.goal}")
+    return " → ".join(out)
+
+
+def _names(names: Sequence[str]) -> str:
+    return ", ".join(names) if names else "none"
+
+
+def _push_sentence(trace: SearchTrace, node: TraceNode, step: int) -> str:
+    what = f"Pushing {node.object} at {deg(node.angle)}"
+    cached = " (replayed from the push cache)" if node.cached else ""
+    if node.status == "infeasible":
+        return f"{what} is infeasible: the pusher cannot be placed behind it{cached}."
+    dist = f"{node.distance:.1f} cm"
+    counts = f"objects on the footprint {len(node.overlap_before)} → {len(node.overlap_after)}"
+    if node.result == "solved":
+        return (f"{what} cleared it off the footprint after {dist} (termination rule 2): "
+                f"{counts}. Sub-goal {node.subgoal} solved{cached}.")
+    if node.result == "subgoal":
+        return (f"{what} moved it out of {node.goal}'s way after {dist} (termination rule 2). "
+                f"Next: retry {node.goal} from here{cached}.")
+    if node.status == "blocked":
+        who = "a wall or a fixed object" if node.blocking == "wall" else node.blocking
+        s = f"{what} stopped after {dist} (termination rule 1): it ran into {who}{cached}."
+        if _queued_under(trace, node.id):
+            s += (f" Level {node.level + 1}: back at the state before Level {node.level}, "
+                  f"move {node.blocking} out of {node.object}'s way, then retry {node.object}.")
+        elif node.blocking not in (None, "wall") and node.level >= node.depth_limit:
+            s += f" Level {node.level + 1} is beyond IDBFS depth {node.depth_limit}."
+        return s
+    if node.status == "capped":
+        return f"{what} reached the {dist} cap without leaving its region (rule 3){cached}."
+    return (f"{what} left its region after {dist} but did not lower the count ({counts}): "
+            f"not a solution{cached}.")
+
+
+def _queued_under(trace: SearchTrace, node_id: int) -> bool:
+    return any(e.kind == "queued" and e.node == node_id and e.data.get("position") is None
+               for e in trace.events)
+
+
+def narrate(trace: SearchTrace, step: int) -> str:
+    """One or two sentences saying what the event at ``step`` did and why.
+
+    Parameters
+    ----------
+    trace
+        The trace.
+    step
+        An event index.
+
+    Returns
+    -------
+    str
+        The narration (also the step's alt text).
+    """
+    ev: TraceEvent = trace.events[step]
+    d = ev.data
+    kind = ev.kind
+    if kind == "depth":
+        if int(d["depth"]) == 0:
+            return "IDBFS depth 0: look for a footprint that no object overlaps, with no push."
+        return (f"IDBFS depth {d['depth']}: fresh footprint samples, each searched with "
+                f"Level 1 … Level {d['depth']}.")
+    if kind == "placement":
+        objs = list(d.get("objects", []))
+        if "path" in d:
+            where = f"Candidate path {d['index']} (found at scale {float(d['scale']):.2f})"
+        else:
+            where = (f"Footprint sample {d['index']}: the straight path at "
+                     f"({float(d['center'][0]):.1f}, {float(d['center'][1]):.1f}), "
+                     f"{deg(float(d['angle']))},")
+        if not objs:
+            return f"{where} overlaps no object: the robot can drive it, no push needed."
+        tail = " At IDBFS depth 0 no push is allowed: next sample." if int(d.get("depth", 1)) == 0 else ""
+        return f"{where} overlaps {_names(objs)} ({float(d['overlap']):.1f} cm²).{tail}"
+    if kind == "pruned":
+        if "placement" in d:
+            return f"Sample {d['placement']} skipped: {d['reason']}."
+        if "angle" in d:
+            return f"{d['object']} at {deg(float(d['angle']))} skipped: it {d['reason']}."
+        return f"Task {d['object']} after n{d['node']} skipped: {d['reason']}."
+    if kind == "subgoal":
+        return (f"Sub-goal: clear {d['object']} off the footprint "
+                f"(objects on it: {_names(list(d['overlapping']))}).")
+    if kind == "queued":
+        if d.get("position") is not None:
+            return (f"Queued at the front: retry {d['object']} from the state after n{d['node']} "
+                    f"(Level {d['level']}).")
+        if int(d["level"]) == 1:
+            return f"Queued: every push direction of {d['object']} (Level 1)."
+        blocked = trace.nodes[int(d["node"])].object
+        return (f"Queued: push {d['object']}, which blocked {blocked} at n{d['node']} "
+                f"(Level {d['level']}).")
+    if kind == "level":
+        if int(d["level"]) == 1:
+            return f"Level 1: every push direction of {d['object']} from the current state."
+        return (f"Level {d['level']}: the Level-{int(d['level']) - 1} pushes failed; back at the "
+                f"state before them, move each blocking object out of the way.")
+    if kind == "expand":
+        return (f"Expanding n{d['node']}: try every push direction of {d['object']} "
+                f"(Level {d['level']}).")
+    if kind == "push":
+        return _push_sentence(trace, trace.nodes[int(d["node"])], step)
+    if kind == "blocker":
+        if trace.nodes[int(d["node"])].status != "blocked":
+            return (f"On the way, {d['blocked']} touched {d['object']} (node n{d['node']}); "
+                    f"the push still went on.")
+        return f"Blocking object: {d['object']} blocked {d['blocked']} (node n{d['node']})."
+    if kind == "solved":
+        chain = _chain_pushes(trace, int(d["node"]))
+        return f"Sub-goal {d['object']} solved with {d['pushes']} push(es): {chain}."
+    if kind == "subgoal_failed":
+        return (f"Sub-goal {d['object']} has no plan within Level {d['depth_limit']}: "
+                f"this footprint sample is given up.")
+    if kind == "shrink":
+        rung = f"scale {float(d['scale']):.2f} (area {100 * float(d['area']):.0f} %)"
+        if d["success"]:
+            return f"Shrink step: RRT-Connect with the body at {rung} found a path."
+        return f"Shrink step: RRT-Connect with the body at {rung} failed ({d['reason']}); shrink again."
+    if kind == "plan":
+        if d["success"]:
+            return f"Plan found with {d['pushes']} push(es)."
+        return f"No plan: {d['reason']}."
+    return f"{kind}: {d}"
+
+
+def _chain_pushes(trace: SearchTrace, node_id: int) -> str:
+    """The pushes from the sub-goal root down to ``node_id``, as "o14 at 0°, then o13 at 90°"."""
+    steps: list[str] = []
+    n: TraceNode | None = trace.nodes[node_id]
+    while n is not None and n.status != "root":
+        if n.result in ("solved", "subgoal"):
+            steps.append(f"{n.object} at {deg(n.angle)}")
+        n = trace.nodes[n.parent] if n.parent is not None else None
+    return ", then ".join(reversed(steps))
+
+
+@dataclass(frozen=True, slots=True)
+class Marker:
+    """A timeline marker: the event index, its kind, a label and a symbol."""
+
+    step: int
+    kind: str
+    label: str
+    symbol: str
+
+
+def timeline(trace: SearchTrace) -> list[Marker]:
+    """The timeline markers of a trace: blocker found, level raised, sub-goal solved, …
+
+    Parameters
+    ----------
+    trace
+        The trace.
+
+    Returns
+    -------
+    list of Marker
+        In event order. Level 1 and failed plans get no marker.
+    """
+    out = []
+    for k, ev in enumerate(trace.events):
+        if ev.kind not in MARKERS:
+            continue
+        if ev.kind == "level" and int(ev.data["level"]) < 2:
+            continue
+        if ev.kind == "plan" and not ev.data.get("success"):
+            continue
+        label, symbol = MARKERS[ev.kind]
+        if ev.kind == "level":
+            label = f"Level {ev.data['level']} reached"
+        elif ev.kind == "depth":
+            label = f"IDBFS depth {ev.data['depth']}"
+        out.append(Marker(k, ev.kind, label, symbol))
+    return out
+
+
+__all__ = [
+    "MARKERS",
+    "OUTCOMES",
+    "Marker",
+    "QueueItem",
+    "StepInfo",
+    "deg",
+    "means_end_chain",
+    "narrate",
+    "node_label",
+    "outcome_of",
+    "queue_items",
+    "step_info",
+    "timeline",
+]

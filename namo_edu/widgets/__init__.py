@@ -1,0 +1,22 @@
+"""ipywidgets explorers that replay search traces — never re-run the search (design §3).
+
+* :class:`SearchTreeExplorer` — Level 1 / Level 2 search trees beside the world, step by
+  step (paper Sec. IV-B, IV-C, Figs. 3–4);
+* :class:`RRTExplorer` — the shrink ladder of RRT-Connect and the hand-off to the push
+  planner (Sec. IV-A);
+* :class:`PlacementExplorer` — occupancy grid ⊛ path mask = overlap map (Sec. IV-A);
+* :class:`IDBFSExplorer` — one small tree per IDBFS depth limit (Sec. IV-C).
+
+Every explorer has the controls ⏮ ◀ Back, Step ▶ ⏭, Play with a speed, and a slider; it
+starts paused; ``step()``, ``back()``, ``goto(k)`` do what the buttons do; and
+``save_pngs``, ``save_gif`` and ``to_html`` export its steps (an offline HTML player).
+Display one by leaving it as the last expression of a notebook cell.
+"""
+
+from ._base import Explorer
+from .idbfs import IDBFSExplorer
+from .placement import PlacementExplorer
+from .rrt import RRTExplorer
+from .search_tree import SearchTreeExplorer
+
+__all__ = ["Explorer", "IDBFSExplorer", "PlacementExplorer", "RRTExplorer", "SearchTreeExplorer"]

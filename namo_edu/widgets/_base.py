@@ -1,0 +1,330 @@
+"""The stepper every explorer shares: controls, cursor, cached views, exports.
+
+An explorer is a list of steps and a pure function ``step → (PNG, header, narration)``
+(teaching.md: "every view is a pure function of (trace, cursor)"). The buttons, the
+slider and Play only move the cursor; stepping back shows exactly what was shown before,
+because the view of a step is computed once and cached.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import json
+import os
+from collections import OrderedDict
+from pathlib import Path
+from typing import Any
+
+import ipywidgets as W
+
+from ..model import atomic_path
+
+#: Play speeds offered (steps per second).
+SPEEDS = {"0.5×": 2000, "1×": 1000, "2×": 500, "4×": 250, "8×": 125}
+
+_CSS = """
+<style>
+.namo-header { font-weight: 600; font-size: 14px; }
+.namo-narration { font-size: 14px; line-height: 1.4; min-height: 2.8em; }
+.namo-queue span.namo-chip { display: inline-block; border: 1px solid #555; border-radius: 4px;
+  padding: 0 4px; margin: 1px 2px; font-family: monospace; font-size: 12px; }
+.namo-queue span.namo-chip.namo-front { border-width: 2px; }
+.namo-timeline { position: relative; height: 22px; border-bottom: 1px solid #999; }
+.namo-timeline span { position: absolute; top: 0; font-size: 13px; transform: translateX(-50%); }
+.namo-timeline span.namo-cursor { top: -2px; color: #000; font-weight: 700; }
+</style>
+"""
+
+
+class Explorer:
+    """A step-through view: ⏮ ◀ ▶ ⏭, Play/Pause, speed, a slider; starts paused.
+
+    Subclasses set the steps and implement :meth:`render` (the picture, pure in the step)
+    and :meth:`header_text` / :meth:`narration_text`.
+
+    Parameters
+    ----------
+    n_steps
+        How many steps there are (at least 1).
+    markers
+        Timeline markers: (step, symbol, label).
+
+    Attributes
+    ----------
+    first_btn, back_btn, step_btn, last_btn : ipywidgets.Button
+        "⏮", "◀ Back", "Step ▶", "⏭".
+    play : ipywidgets.Play
+        Plays the steps in the browser (linked to the slider there).
+    speed : ipywidgets.Dropdown
+        Play speed.
+    slider : ipywidgets.IntSlider
+        The cursor (0-based); the arrow keys move it when it has the focus.
+    header, narration, queue, timeline : ipywidgets.HTML
+        The texts of the current step (CSS classes ``namo-header``, ``namo-narration``, …).
+    image : ipywidgets.Image
+        The picture of the current step (class ``namo-view``).
+    widget : ipywidgets.VBox
+        Everything, for display.
+    """
+
+    cache_size = 128
+
+    def __init__(self, n_steps: int, markers: list[tuple[int, str, str]] | None = None) -> None:
+        if n_steps < 1:
+            raise ValueError("an explorer needs at least one step")
+        self.n_steps = n_steps
+        self._cache: OrderedDict[tuple[Any, ...], bytes] = OrderedDict()
+        self.first_btn = W.Button(description="⏮", tooltip="first step", layout=W.Layout(width="48px"))
+        self.back_btn = W.Button(description="◀ Back", tooltip="one step back")
+        self.step_btn = W.Button(description="Step ▶", tooltip="one step forward")
+        self.last_btn = W.Button(description="⏭", tooltip="last step", layout=W.Layout(width="48px"))
+        self.play = W.Play(min=0, max=n_steps - 1, value=0, interval=SPEEDS["1×"], description="Play")
+        self.speed = W.Dropdown(options=list(SPEEDS), value="1×", description="speed",
+                                layout=W.Layout(width="140px"))
+        self.slider = W.IntSlider(min=0, max=n_steps - 1, value=0, description="step",
+                                  continuous_update=False, layout=W.Layout(width="60%"))
+        W.jslink((self.play, "value"), (self.slider, "value"))
+        self.header = W.HTML()
+        self.header.add_class("namo-header")
+        self.narration = W.HTML()
+        self.narration.add_class("namo-narration")
+        self.queue = W.HTML()
+        self.queue.add_class("namo-queue")
+        self.timeline = W.HTML()
+        self.timeline.add_class("namo-timeline")
+        self.image = W.Image(format="png")
+        self.image.add_class("namo-view")
+        self.markers = markers or []
+        self.first_btn.on_click(lambda _: self.first())
+        self.back_btn.on_click(lambda _: self.back())
+        self.step_btn.on_click(lambda _: self.step())
+        self.last_btn.on_click(lambda _: self.last())
+        self.speed.observe(self._on_speed, names="value")
+        self.slider.observe(lambda _: self.refresh(), names="value")
+        self.controls = W.HBox([self.first_btn, self.back_btn, self.step_btn, self.last_btn,
+                                self.play, self.speed])
+        self.widget = W.VBox(self._layout())
+
+    # ------------------------------------------------------------------ the cursor
+
+    @property
+    def cursor(self) -> int:
+        """The current step (0-based)."""
+        return int(self.slider.value)
+
+    def goto(self, k: int) -> None:
+        """Jump to step ``k`` (clamped to the steps there are)."""
+        self.slider.value = max(0, min(self.n_steps - 1, int(k)))
+
+    def step(self) -> None:
+        """One step forward (the "Step ▶" button)."""
+        self.goto(self.cursor + 1)
+
+    def back(self) -> None:
+        """One step back (the "◀ Back" button)."""
+        self.goto(self.cursor - 1)
+
+    def first(self) -> None:
+        """To the first step (⏮)."""
+        self.goto(0)
+
+    def last(self) -> None:
+        """To the last step (⏭)."""
+        self.goto(self.n_steps - 1)
+
+    def _on_speed(self, change: dict[str, Any]) -> None:
+        self.play.interval = SPEEDS[str(change["new"])]
+
+    # ------------------------------------------------------------------ subclass API
+
+    def _layout(self) -> list[W.Widget]:
+        return [W.HTML(_CSS), self.header, self.image, self.queue, self.narration, self.timeline,
+                self.slider, self.controls]
+
+    def render(self, k: int) -> bytes:
+        """The PNG of step ``k`` (pure in ``k``)."""
+        raise NotImplementedError
+
+    def header_text(self, k: int) -> str:
+        """The header of step ``k``."""
+        return f"step {k + 1}/{self.n_steps}"
+
+    def narration_text(self, k: int) -> str:
+        """The narration (alt text) of step ``k``."""
+        raise NotImplementedError
+
+    def queue_html(self, k: int) -> str:
+        """Extra HTML under the picture (the queue strip of the search explorer)."""
+        return ""
+
+    def view_key(self, k: int) -> tuple[Any, ...]:
+        """What the picture of step ``k`` depends on (the cache key)."""
+        return (k,)
+
+    # ------------------------------------------------------------------ drawing
+
+    def png(self, k: int) -> bytes:
+        """The picture of step ``k``, computed once and cached."""
+        key = self.view_key(k)
+        png = self._cache.get(key)
+        if png is None:
+            png = self.render(k)
+            self._cache[key] = png
+            while len(self._cache) > self.cache_size:
+                self._cache.popitem(last=False)
+        else:
+            self._cache.move_to_end(key)
+        return png
+
+    def refresh(self) -> None:
+        """Show the current step: picture, header, narration, queue, timeline."""
+        k = self.cursor
+        self.image.value = self.png(k)
+        self.header.value = html.escape(self.header_text(k), quote=False)
+        self.narration.value = html.escape(self.narration_text(k), quote=False)
+        self.queue.value = self.queue_html(k)
+        self.timeline.value = self._timeline_html(k)
+
+    def _timeline_html(self, k: int) -> str:
+        n = max(1, self.n_steps - 1)
+        spans = [f'<span title="{html.escape(label)} (step {s + 1})" style="left:{100 * s / n:.2f}%">'
+                 f"{html.escape(sym)}</span>" for s, sym, label in self.markers]
+        spans.append(f'<span class="namo-cursor" title="you are here" style="left:{100 * k / n:.2f}%">'
+                     "│</span>")
+        return "".join(spans)
+
+    @property
+    def narrations(self) -> list[str]:
+        """The narration of every step: the alt text of an export."""
+        return [self.narration_text(k) for k in range(self.n_steps)]
+
+    def _repr_mimebundle_(self, **kwargs: Any) -> Any:
+        return self.widget._repr_mimebundle_(**kwargs)
+
+    # ------------------------------------------------------------------ exports
+
+    def _steps(self, steps: range | list[int] | None) -> list[int]:
+        out = list(range(self.n_steps)) if steps is None else [int(s) for s in steps]
+        bad = [s for s in out if not 0 <= s < self.n_steps]
+        if bad:
+            raise ValueError(f"steps: {bad[0]} is outside 0 … {self.n_steps - 1}")
+        return out
+
+    def save_pngs(self, folder: str | os.PathLike[str], steps: range | list[int] | None = None) -> list[Path]:
+        """Write one PNG per step and ``steps.txt`` (the narration of each, its alt text).
+
+        Parameters
+        ----------
+        folder
+            Created if missing.
+        steps
+            Which steps (all by default).
+
+        Returns
+        -------
+        list of Path
+            The PNG files, ``step_0001.png`` … (1-based, as the header counts).
+        """
+        out = Path(folder)
+        out.mkdir(parents=True, exist_ok=True)
+        paths = []
+        lines = []
+        for k in self._steps(steps):
+            p = out / f"step_{k + 1:04d}.png"
+            with atomic_path(p) as tmp:
+                tmp.write_bytes(self.png(k))
+            paths.append(p)
+            lines.append(f"{p.name}\t{self.header_text(k)}\t{self.narration_text(k)}")
+        with atomic_path(out / "steps.txt") as tmp:
+            tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
+        return paths
+
+    def save_gif(self, path: str | os.PathLike[str], steps: range | list[int] | None = None,
+                 seconds_per_step: float = 1.0) -> Path:
+        """Write the steps as an animated GIF (Pillow, no ffmpeg).
+
+        Parameters
+        ----------
+        path
+            The ``.gif`` file (written atomically).
+        steps
+            Which steps (all by default).
+        seconds_per_step
+            Frame duration.
+
+        Returns
+        -------
+        Path
+        """
+        from PIL import Image
+
+        frames = [Image.open(io.BytesIO(self.png(k))).convert("RGB") for k in self._steps(steps)]
+        size = frames[0].size
+        frames = [f if f.size == size else f.resize(size) for f in frames]
+        with atomic_path(path) as tmp:
+            frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:],
+                           duration=int(1000 * seconds_per_step), loop=0)
+        return Path(path)
+
+    def to_html(self, path: str | os.PathLike[str] | None = None,
+                steps: range | list[int] | None = None, title: str = "namo_edu explorer") -> str:
+        """A static, offline HTML player of the steps (pictures embedded, no server).
+
+        Parameters
+        ----------
+        path
+            If given, the page is also written there (atomically).
+        steps
+            Which steps (all by default).
+        title
+            The page title.
+
+        Returns
+        -------
+        str
+            The page.
+        """
+        ks = self._steps(steps)
+        data = [{"png": base64.b64encode(self.png(k)).decode("ascii"), "header": self.header_text(k),
+                 "text": self.narration_text(k)} for k in ks]
+        page = _PLAYER.replace("__TITLE__", html.escape(title)).replace(
+            "__STEPS__", json.dumps(data).replace("</", "<\\/"))
+        if path is not None:
+            with atomic_path(path) as tmp:
+                tmp.write_text(page, encoding="utf-8")
+        return page
+
+
+_PLAYER = """<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>__TITLE__</title>
+<style>body{font-family:sans-serif;max-width:1000px;margin:1em auto}
+#img{max-width:100%;border:1px solid #ccc}#header{font-weight:600}
+#text{min-height:3em}button{font-size:15px;margin-right:4px}</style></head>
+<body><h1>__TITLE__</h1>
+<div id="header"></div><img id="img" alt=""><p id="text" aria-live="polite"></p>
+<div><button id="first" title="first step">&#x23EE;</button><button id="back">&#x25C0; Back</button>
+<button id="step">Step &#x25B6;</button><button id="last" title="last step">&#x23ED;</button>
+<button id="play">Play</button>
+<input id="slider" type="range" min="0" value="0" style="width:50%" aria-label="step"></div>
+<p><small>Keys: &larr; / &rarr; step, Home / End, space plays. Made by namo_edu.</small></p>
+<script>
+const S = __STEPS__; let k = 0, timer = null;
+const $ = (id) => document.getElementById(id);
+$("slider").max = S.length - 1;
+function show(i) { k = Math.max(0, Math.min(S.length - 1, i)); const s = S[k];
+  $("img").src = "data:image/png;base64," + s.png; $("img").alt = s.text;
+  $("header").textContent = s.header; $("text").textContent = s.text; $("slider").value = k; }
+function play() { if (timer) { clearInterval(timer); timer = null; $("play").textContent = "Play"; return; }
+  $("play").textContent = "Pause";
+  timer = setInterval(() => { if (k >= S.length - 1) play(); else show(k + 1); }, 1000); }
+$("first").onclick = () => show(0); $("back").onclick = () => show(k - 1);
+$("step").onclick = () => show(k + 1); $("last").onclick = () => show(S.length - 1);
+$("play").onclick = play; $("slider").oninput = (e) => show(+e.target.value);
+document.addEventListener("keydown", (e) => { if (e.key === "ArrowRight") show(k + 1);
+  else if (e.key === "ArrowLeft") show(k - 1); else if (e.key === "Home") show(0);
+  else if (e.key === "End") show(S.length - 1); else if (e.key === " ") { e.preventDefault(); play(); } });
+show(0);
+</script></body></html>
+"""

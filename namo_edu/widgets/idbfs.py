@@ -1,0 +1,61 @@
+"""Iterative deepening: one small tree per IDBFS depth limit, side by side (Sec. IV-C)."""
+
+from __future__ import annotations
+
+from ..trace import SearchTrace
+from ..views import figure_png, idbfs_figure, idbfs_rounds, scene_of
+from ._base import Explorer
+
+
+class IDBFSExplorer(Explorer):
+    """One step per IDBFS round (depth limit 0, 1, 2, …): the trees it grew, the repeated work.
+
+    Each round starts again from scratch with a deeper limit, so its Level-1 pushes repeat
+    the previous round's: the title of each panel counts the pushes per level and how many
+    repeat an earlier round's push (same object, angle and start state).
+
+    Parameters
+    ----------
+    trace
+        A trace of the ``straight`` or ``mincol`` planner.
+
+    Examples
+    --------
+    >>> from namo_edu.scenarios import fig4_scene
+    >>> from namo_edu.planners import plan
+    >>> ex = IDBFSExplorer(plan(fig4_scene(), "straight", seed=0).trace)
+    >>> ex.n_steps, [r["pushes"] for r in ex.rounds]
+    (3, [0, 45, 51])
+    """
+
+    def __init__(self, trace: SearchTrace) -> None:
+        self.trace = trace
+        scene_of(trace)
+        self.rounds = idbfs_rounds(trace)
+        if not self.rounds:
+            raise ValueError("trace: it has no IDBFS rounds (use the straight or mincol planner)")
+        super().__init__(len(self.rounds), [(k, "▮", f"IDBFS depth {r['depth']}")
+                                            for k, r in enumerate(self.rounds)])
+        self.refresh()
+
+    def render(self, k: int) -> bytes:
+        return figure_png(idbfs_figure(self.trace, k))
+
+    def header_text(self, k: int) -> str:
+        return f"IDBFS depth {self.rounds[k]['depth']} · round {k + 1}/{self.n_steps}"
+
+    def narration_text(self, k: int) -> str:
+        r = self.rounds[k]
+        if r["depth"] == 0:
+            return ("IDBFS depth 0: only footprints that no object overlaps count; no push is tried."
+                    if not r["pushes"] else f"IDBFS depth 0: {r['pushes']} pushes.")
+        levels = ", ".join(f"{c} at Level {lv}" for lv, c in sorted(r["levels"].items())) or "none"
+        s = f"IDBFS depth {r['depth']}: {r['pushes']} pushes simulated ({levels})."
+        if r["repeated"]:
+            s += (f" {r['repeated']} of them repeat pushes an earlier round already tried: the price "
+                  "of iterative deepening, paid so that plans with fewer levels are found first.")
+        last = k == self.n_steps - 1
+        ok = any(e.kind == "plan" and e.data.get("success") for e in self.trace.events)
+        if last:
+            s += " This round found the plan." if ok else " No round found a plan."
+        return s

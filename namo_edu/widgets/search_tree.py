@@ -1,0 +1,364 @@
+"""Step through a push search: Level 1 and Level 2 trees beside the world (Sec. IV-B, IV-C)."""
+
+from __future__ import annotations
+
+import html
+import math
+from collections.abc import Callable
+from typing import Any
+
+import ipywidgets as W
+
+from .. import narration as nar
+from ..model import Push, PushOutcome, WorldState
+from ..trace import SearchTrace, TraceNode
+from ..views import figure_png, scene_of, search_figure
+from ._base import Explorer
+
+SimulateFn = Callable[[WorldState, Push, Any], PushOutcome]
+
+#: Event kinds left out by ``events="search"``: footprint samples that were never searched.
+_SAMPLING = ("placement", "pruned")
+
+
+def _searched(trace: SearchTrace, k: int) -> bool:
+    """Is event ``k`` part of a search (not the sampling of a footprint nobody searched)?"""
+    ev = trace.events[k]
+    if ev.kind not in _SAMPLING or "node" in ev.data:
+        return True
+    if ev.kind == "pruned":
+        return False
+    if not ev.data.get("objects"):
+        return True  # a free footprint: the plan
+    for later in trace.events[k + 1:]:
+        if later.kind == "subgoal":
+            return True
+        if later.kind in ("placement", "depth", "plan"):
+            return False
+    return False
+
+
+class SearchTreeExplorer(Explorer):
+    """Replay a push-search trace step by step; never re-runs the search.
+
+    The world (footprint shaded, the push as arrow + trail + ghost, the blocking object
+    outlined) sits beside the search tree (one row per tree depth, Level 1 and Level 2
+    labelled, the IDBFS depth limit as a grey band, outcomes as marker + colour + legend
+    text, the current node ringed). Under them: the queue strip, the narration, and a
+    timeline with markers (IDBFS depth raised ▮, blocking object found ⊣, level raised ▲,
+    sub-goal solved ✓, plan found ★).
+
+    Besides the stepper (see :class:`~namo_edu.widgets.Explorer`):
+
+    * **show a node** — :meth:`select` (the "show node" drop-down): the world at any tree
+      node's state, with its push;
+    * **predict, then reveal** — :meth:`question` / :meth:`answer`: "which object will block
+      the next push?", checked against the trace;
+    * **try your own push** — :meth:`try_push` simulates a push of the learner's choice from
+      the state shown (this one needs pymunk; everything else replays the trace).
+
+    Parameters
+    ----------
+    trace
+        A trace from :func:`namo_edu.planners.plan` (planners ``straight`` or ``mincol``),
+        or loaded with :meth:`namo_edu.trace.SearchTrace.load`.
+    events
+        ``"all"`` (every event) or ``"search"`` (leave out footprint samples that were
+        never searched and their pruning: the search itself, step by step).
+    simulate_fn
+        What :meth:`try_push` simulates with: ``simulate_fn(state, push, region)``; by
+        default a :class:`namo_edu.physics.World` of the trace's scene, made on first use.
+
+    Examples
+    --------
+    >>> from namo_edu.scenarios import fig4_scene
+    >>> from namo_edu.planners import plan
+    >>> ex = SearchTreeExplorer(plan(fig4_scene(), "straight", seed=0).trace)
+    >>> ex.header.value
+    'IDBFS depth 0 · step 1/198'
+    >>> ex.step_btn.click(); ex.cursor
+    1
+    """
+
+    def __init__(self, trace: SearchTrace, *, events: str = "all",
+                 simulate_fn: SimulateFn | None = None) -> None:
+        self.trace = trace
+        self.scene = scene_of(trace)
+        if events not in ("all", "search"):
+            raise ValueError(f"events: must be 'all' or 'search', not {events!r}")
+        self.steps_ = [k for k, e in enumerate(trace.events)
+                       if events == "all" or _searched(trace, k)]
+        if not self.steps_:
+            raise ValueError("trace: it has no events to step through")
+        self._index = {ev: i for i, ev in enumerate(self.steps_)}
+        self.selected: int | None = None
+        self._simulate_fn = simulate_fn
+        marks = [(self._index[m.step], m.symbol, m.label) for m in nar.timeline(trace)
+                 if m.step in self._index]
+        # Widgets beyond the stepper: node picker, quiz, try-your-own push.
+        self.node_picker = W.Dropdown(options=[("(the step's node)", -1)], value=-1,
+                                      description="show node", layout=W.Layout(width="420px"))
+        self.question_text = W.HTML()
+        self.question_text.add_class("namo-question")
+        movable = [o.name for o in self.scene.obstacles if o.movable]
+        self.guess = W.Dropdown(options=[*movable, "wall"], description="your guess",
+                                layout=W.Layout(width="220px"))
+        self.check_btn = W.Button(description="Check")
+        self.feedback = W.HTML()
+        self.feedback.add_class("namo-feedback")
+        self.try_object = W.Dropdown(options=movable, description="object",
+                                     layout=W.Layout(width="200px"))
+        self.try_angle = W.IntSlider(min=0, max=345, step=15, value=0, description="angle (°)")
+        self.try_btn = W.Button(description="Try push")
+        self.try_image = W.Image(format="png")
+        self.try_text = W.HTML()
+        self.try_text.add_class("namo-try")
+        super().__init__(len(self.steps_), marks)
+        self.node_picker.observe(self._on_pick, names="value")
+        self.check_btn.on_click(lambda _: self.answer(str(self.guess.value)))
+        self.try_btn.on_click(lambda _: self.try_push(str(self.try_object.value),
+                                                      math.radians(int(self.try_angle.value))))
+        self.refresh()
+
+    # ------------------------------------------------------------------ layout
+
+    def _layout(self) -> list[W.Widget]:
+        quiz = W.VBox([self.question_text, W.HBox([self.guess, self.check_btn]), self.feedback])
+        own = W.VBox([W.HBox([self.try_object, self.try_angle, self.try_btn]), self.try_text,
+                      self.try_image])
+        extras = W.Accordion(children=[quiz, own])
+        extras.set_title(0, "Predict, then reveal")
+        extras.set_title(1, "Try your own push")
+        return [*super()._layout()[:-1], W.HBox([self.controls, self.node_picker]), extras]
+
+    # ------------------------------------------------------------------ the step
+
+    def event_index(self, k: int | None = None) -> int:
+        """The trace event shown at explorer step ``k`` (the current step by default)."""
+        return self.steps_[self.cursor if k is None else k]
+
+    def info(self, k: int | None = None) -> nar.StepInfo:
+        """Everything said about step ``k``: header, narration, node, queue, blocking."""
+        return nar.step_info(self.trace, self.event_index(k))
+
+    @property
+    def node(self) -> TraceNode | None:
+        """The node shown: the selected one, or the one the current step concerns."""
+        if self.selected is not None:
+            return self.trace.nodes[self.selected]
+        return self.trace.node_at(self.event_index())
+
+    def view_key(self, k: int) -> tuple[Any, ...]:
+        return (k, self.selected)
+
+    def render(self, k: int) -> bytes:
+        return figure_png(search_figure(self.trace, self.event_index(k), node=self.selected))
+
+    def header_text(self, k: int) -> str:
+        head = self.info(k).header
+        return head.rsplit(" · step ", 1)[0] + f" · step {k + 1}/{self.n_steps}"
+
+    def narration_text(self, k: int) -> str:
+        info = self.info(k)
+        return info.narration + (f" Means-end chain: {info.chain}." if info.chain else "")
+
+    def queue_html(self, k: int) -> str:
+        items = self.info(k).queue
+        if not items:
+            return "<b>queue:</b> empty"
+        chips = "".join(f'<span class="namo-chip{" namo-front" if i == 0 else ""}">'
+                        f"{html.escape(q.label())}</span>" for i, q in enumerate(items))
+        return f"<b>queue</b> (front first): {chips}"
+
+    def refresh(self) -> None:
+        super().refresh()
+        self._update_picker()
+        self._update_question()
+
+    def goto(self, k: int) -> None:
+        self.selected = None  # stepping leaves a node picked on the tree
+        super().goto(k)
+
+    # ------------------------------------------------------------------ node picking
+
+    def _tree_nodes(self) -> list[TraceNode]:
+        cur = self.trace.node_at(self.event_index())
+        if cur is None:
+            return []
+        root = cur
+        while root.parent is not None:
+            root = self.trace.nodes[root.parent]
+        ev = self.event_index()
+        upto = max((e.node for e in self.trace.events[: ev + 1] if e.node is not None), default=-1)
+        out = [root]
+        for n in self.trace.nodes[root.id + 1: upto + 1]:
+            if n.status == "root":
+                break
+            out.append(n)
+        return out
+
+    def _update_picker(self) -> None:
+        opts = [("(the step's node)", -1)] + [(nar.node_label(n), n.id) for n in self._tree_nodes()]
+        value = self.selected if self.selected is not None else -1
+        self._picking = True
+        try:
+            self.node_picker.options = opts
+            self.node_picker.value = value if any(v == value for _, v in opts) else -1
+        finally:
+            self._picking = False
+
+    def _on_pick(self, change: dict[str, Any]) -> None:
+        if getattr(self, "_picking", False):
+            return
+        v = int(change["new"])
+        self.select(None if v < 0 else v)
+
+    def select(self, node: int | None) -> None:
+        """Show tree node ``node``'s world state and push (None: back to the step's node).
+
+        Parameters
+        ----------
+        node
+            A node id of the tree shown.
+        """
+        if node is not None and not 0 <= node < len(self.trace.nodes):
+            raise ValueError(f"node: n{node} is not in this trace")
+        self.selected = node
+        k = self.cursor
+        self.image.value = self.png(k)
+        if node is not None:
+            n = self.trace.nodes[node]
+            self.narration.value = html.escape(
+                f"Showing {nar.node_label(n)}: the world after its push"
+                f" ({nar.OUTCOMES[nar.outcome_of(n)][0]}). Step on to return to the search.", quote=False)
+        else:
+            self.narration.value = html.escape(self.narration_text(k), quote=False)
+        self._update_picker()
+
+    # ------------------------------------------------------------------ predict, then reveal
+
+    def next_blocked_push(self) -> int | None:
+        """The explorer step of the next push after the cursor that gets blocked, if any."""
+        for k in range(self.cursor + 1, self.n_steps):
+            ev = self.trace.events[self.event_index(k)]
+            if ev.kind == "push" and self.trace.nodes[int(ev.data["node"])].status == "blocked":
+                return k
+        return None
+
+    def question(self) -> str | None:
+        """"Which object will block this push?" for the next blocked push, or None."""
+        k = self.next_blocked_push()
+        if k is None:
+            return None
+        n = self.trace.nodes[int(self.trace.events[self.event_index(k)].data["node"])]
+        return (f"Next blocked push: n{n.id} pushes {n.object} at {nar.deg(n.angle)} (Level {n.level}). "
+                "Which object will block it?")
+
+    def _update_question(self) -> None:
+        q = self.question()
+        none_left = "No blocked push is left in this trace."
+        self.question_text.value = html.escape(q, quote=False) if q else none_left
+        self.check_btn.disabled = q is None
+
+    def answer(self, guess: str) -> bool:
+        """Check a guess for :meth:`question` against the trace, then reveal that step.
+
+        Parameters
+        ----------
+        guess
+            An object name, or ``"wall"`` (a wall or a fixed object).
+
+        Returns
+        -------
+        bool
+            Whether the guess was right. The explorer then jumps to the push.
+        """
+        k = self.next_blocked_push()
+        if k is None:
+            self.feedback.value = "There is no blocked push left to predict."
+            return False
+        n = self.trace.nodes[int(self.trace.events[self.event_index(k)].data["node"])]
+        right = guess == n.blocking
+        who = "a wall or a fixed object" if n.blocking == "wall" else n.blocking
+        verdict = "Right" if right else f"Not quite: you said {guess}"
+        self.goto(k)
+        self.feedback.value = html.escape(f"{verdict}. {n.object} at {nar.deg(n.angle)} was "
+                                          f"blocked by {who} (step {k + 1}).", quote=False)
+        return right
+
+    # ------------------------------------------------------------------ try your own push
+
+    def try_push(self, obj: str, angle: float) -> PushOutcome | None:
+        """Simulate a push of the learner's choice from the state shown, beside the planner's.
+
+        The push runs with the region of the node shown (its footprint, or at Level 2 the
+        region its object must leave), so termination rule 2 applies as in the search.
+
+        Parameters
+        ----------
+        obj
+            A movable object's name.
+        angle
+            Push direction (rad).
+
+        Returns
+        -------
+        PushOutcome or None
+            None when no simulator is available (pymunk missing): the reason is shown.
+        """
+        import shapely
+
+        from ..views import _figure
+        from ..viz import draw_push, draw_world
+
+        node = self.node
+        state = self.trace.states[node.after] if node is not None else self.trace.states[0]
+        region = None
+        if node is not None:
+            polys = [shapely.Polygon(p) for p in self.trace.regions[node.region] if len(p) >= 3]
+            region = shapely.union_all(polys) if polys else None
+        if region is not None and not region.intersects(
+                shapely.Polygon(self.scene.obstacle(obj).placed(state.poses[self.scene.index(obj)]))):
+            region = None  # not on the region to clear: the push runs to rule 1 or the cap
+        try:
+            fn = self._simulator()
+        except ImportError as exc:
+            self.try_text.value = html.escape(
+                f"Trying a push needs pymunk, which is not importable ({exc}).", quote=False)
+            return None
+        push = Push(obj, angle)
+        out = fn(state, push, region)
+        fig = _figure(5.0, 3.0)
+        ax = fig.add_subplot()
+        if out.status == "infeasible":
+            draw_world(self.scene, state, ax=ax, highlight=(obj,))
+        else:
+            draw_push(self.scene, state, out, ax=ax)
+        ax.set_aspect("equal")
+        self.try_image.value = figure_png(fig)
+        mine = (f"Your push {obj} at {nar.deg(angle)}: {out.status}"
+                + (f", blocking object {out.blocking}" if out.blocking else "")
+                + f", {out.distance:.1f} cm"
+                + ("." if region is not None else f" ({obj} is not on the region to clear, so "
+                   "the push ran until rule 1 or the distance cap)."))
+        planner = [n for n in self.trace.nodes if n.before == (node.after if node else 0)
+                   and n.object == obj and n.angle is not None
+                   and abs((n.angle - angle + math.pi) % (2 * math.pi) - math.pi) < 1e-6]
+        if planner:
+            p = planner[0]
+            mine += f" The planner tried the same push as n{p.id}: {p.status}" + (
+                f", blocked by {p.blocking}." if p.blocking else ".")
+        chosen = [n for n in self.trace.nodes if n.before == (node.after if node else 0)
+                  and n.result in ("solved", "subgoal")]
+        if chosen:
+            mine += " From this state the planner's successful push: " + ", ".join(
+                f"{n.object} at {nar.deg(n.angle)}" for n in chosen[:3]) + "."
+        self.try_text.value = html.escape(mine, quote=False)
+        return out
+
+    def _simulator(self) -> SimulateFn:
+        if self._simulate_fn is None:
+            from ..physics import World
+
+            self._simulate_fn = World(self.scene).simulate_push
+        return self._simulate_fn
