@@ -28,11 +28,16 @@ from .model import (
     write_json_atomic,
 )
 
+#: Exit codes of design §4.3, for success, for no plan found or validation failed, and for bad input.
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 
 class UsageError(NamoError):
-    """A bad command-line option."""
+    """A bad command-line option.
+
+    Its field is the option (``--seed``, ``-o``); takes the arguments of
+    :class:`~namo_edu.model.NamoError`.
+    """
 
 
 class _Parser(argparse.ArgumentParser):
@@ -74,6 +79,25 @@ def _write_figure(fig: Any, out: Path) -> None:
 
 
 def cmd_scenario(args: argparse.Namespace) -> int:
+    """``namo-edu scenario``: write a paper room (Sec. V) or a teaching scene as a scenario file.
+
+    Parameters
+    ----------
+    args
+        The parsed options: ``clutter``, ``seed``, ``layout``, ``jitter``, ``rotation``,
+        ``scene`` and ``output``.
+
+    Returns
+    -------
+    int
+        :data:`EXIT_OK`.
+
+    Raises
+    ------
+    NamoError
+        For a bad option or an output file that cannot be written (:func:`main` turns it
+        into exit code 2).
+    """
     from . import scenarios
 
     out = _check_output(args.output, (".json",))
@@ -110,6 +134,25 @@ def _simulate(scene: Scenario, obj: str, angle: float, distance: float | None) -
 
 
 def cmd_push(args: argparse.Namespace) -> int:
+    """``namo-edu push``: simulate one push from the initial state and write a push file.
+
+    Parameters
+    ----------
+    args
+        The parsed options: ``scenario``, ``object``, ``angle`` (rad), ``distance`` (cm)
+        and ``output``.
+
+    Returns
+    -------
+    int
+        :data:`EXIT_OK`, whatever the push's status (an infeasible push is data).
+
+    Raises
+    ------
+    NamoError
+        For a bad scenario file, object, angle or distance, or an output file that cannot
+        be written.
+    """
     scene = load_scenario(args.scenario)
     out = _check_output(args.output, (".json",))
     outcome = _simulate(scene, args.object, args.angle, args.distance)
@@ -124,6 +167,26 @@ def cmd_push(args: argparse.Namespace) -> int:
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
+    """``namo-edu plan``: plan, write the plan file (and the search trace if asked).
+
+    Parameters
+    ----------
+    args
+        The parsed options: ``scenario``, ``planner``, ``seed``, ``output``, ``trace`` and
+        the search settings (``max_level``, ``samples``, ``directions`` …).
+
+    Returns
+    -------
+    int
+        :data:`EXIT_OK` for a plan, :data:`EXIT_FAILED` when none was found (the plan file
+        then says why).
+
+    Raises
+    ------
+    NamoError
+        For a bad scenario file, planner or setting, or an output file that cannot be
+        written.
+    """
     from .planners import PLANNERS, PlanError, plan, save_plan
     from .push_search import SearchOptionError, SearchSettings
 
@@ -166,7 +229,25 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 
 def cmd_table(args: argparse.Namespace) -> int:
-    """Table I (paper Sec. V): trials × clutter levels × planners, resumable."""
+    """Table I (paper Sec. V): trials × clutter levels × planners, resumable.
+
+    Parameters
+    ----------
+    args
+        The parsed options: ``trials``, ``clutter``, ``planners``, ``layout``,
+        ``ablations``, ``jobs``, ``quick``, the search settings, ``no_progress`` and
+        ``output`` (the folder).
+
+    Returns
+    -------
+    int
+        :data:`EXIT_OK` once every trial has a row and the table is written.
+
+    Raises
+    ------
+    NamoError
+        For a bad option or an output folder that cannot be used.
+    """
     import dataclasses
 
     from . import experiments as ex
@@ -206,6 +287,24 @@ def cmd_table(args: argparse.Namespace) -> int:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
+    """``namo-edu validate``: re-check a plan file independently and print the verdict.
+
+    Parameters
+    ----------
+    args
+        The parsed options: ``scenario`` and ``plan``.
+
+    Returns
+    -------
+    int
+        :data:`EXIT_OK` for a valid plan, :data:`EXIT_FAILED` (one line per problem on
+        stdout) otherwise.
+
+    Raises
+    ------
+    NamoError
+        For a scenario or plan file that cannot be read, or a plan for another scenario.
+    """
     from .validate import load_plan, validate_plan
 
     scene = load_scenario(args.scenario)
@@ -236,6 +335,27 @@ def _read_push_file(path: str, scene: Scenario) -> tuple[str, float, float | Non
 
 
 def cmd_show(args: argparse.Namespace) -> int:
+    """``namo-edu show``: draw a scenario, a push (PNG or GIF) or a plan's final state.
+
+    A push file is replayed by simulating its push again from the initial state.
+
+    Parameters
+    ----------
+    args
+        The parsed options: ``scenario``, ``push_file`` (a push or a plan file, optional)
+        and ``output`` (``.png``, ``.gif``, ``.svg`` or ``.pdf``).
+
+    Returns
+    -------
+    int
+        :data:`EXIT_OK`.
+
+    Raises
+    ------
+    NamoError
+        For a bad input file, a GIF asked for without a push, or an output file that
+        cannot be written.
+    """
     scene = load_scenario(args.scenario)
     out = _check_output(args.output, (".png", ".gif", ".svg", ".pdf"))
     start = scene.initial_state()
@@ -299,7 +419,26 @@ def _write_gif(scene: Scenario, start: WorldState, outcome: PushOutcome, out: Pa
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
-    """Paper room at 37 % clutter: clear one object off a straight path with one push."""
+    """Paper room at 37 % clutter: clear one object off a straight path with one push.
+
+    Tries the 24 push directions of each object on a straight path along x through the
+    middle row, and draws the first push that clears one (``demo.png``, ``demo.gif``).
+
+    Parameters
+    ----------
+    args
+        The parsed options: ``output`` (a folder) and ``seed``.
+
+    Returns
+    -------
+    int
+        :data:`EXIT_OK`, or :data:`EXIT_FAILED` if no single push clears an object.
+
+    Raises
+    ------
+    NamoError
+        For an output folder that does not exist or a file that cannot be written.
+    """
     from . import scenarios
     from .geometry import overlapping, straight_path
     from .physics import World
@@ -362,7 +501,93 @@ def _floats(text: str, option: str, n: int) -> list[float]:
     return vals
 
 
+def _parse_steps(text: str | None, n: int) -> list[int] | None:
+    """``--steps`` as 0-based indices: "5", "3:9" or "1,4,7", counted from 1 like the header."""
+    if text is None:
+        return None
+    try:
+        if ":" in text:
+            a, b = text.split(":", 1)
+            first, last = int(a) if a else 1, int(b) if b else n
+            out = list(range(first - 1, last))
+        else:
+            out = [int(x) - 1 for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise UsageError("--steps", "", f"{text!r} is not a step, a list a,b,c or a range a:b") from None
+    bad = [k + 1 for k in out if not 0 <= k < n]
+    if bad or not out:
+        raise UsageError("--steps", "", f"steps run from 1 to {n}, not {bad[0] if bad else text!r}")
+    return out
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    """Export a saved trace's step-through: an offline HTML player, a GIF, or PNGs.
+
+    Parameters
+    ----------
+    args
+        The parsed options: ``trace`` (a file from ``namo-edu plan --trace``), ``explorer``
+        (``search``, ``rrt``, ``placement`` or ``idbfs``; by default ``rrt`` for the rrt
+        planner's traces, else ``search``), ``steps`` and ``output`` (``.html``, ``.gif``, or
+        a folder for one PNG per step with ``steps.txt``, the narration of each).
+
+    Returns
+    -------
+    int
+        :data:`EXIT_OK`.
+
+    Raises
+    ------
+    NamoError
+        For an unreadable trace, an explorer that does not fit it, or bad steps.
+    """
+    from .trace import SearchTrace
+    from .widgets import IDBFSExplorer, PlacementExplorer, RRTExplorer, SearchTreeExplorer
+
+    trace = SearchTrace.load(args.trace)
+    if trace.scene is None:
+        raise UsageError(args.trace, "scene", "the trace holds no scene (saved by an older version?)")
+    kind = args.explorer or ("rrt" if trace.planner == "rrt" else "search")
+    makers: dict[str, Callable[[SearchTrace], Any]] = {
+        "search": SearchTreeExplorer, "rrt": RRTExplorer, "placement": PlacementExplorer,
+        "idbfs": IDBFSExplorer}
+    try:
+        explorer = makers[kind](trace)
+    except ValueError as exc:
+        raise UsageError(args.trace, "--explorer", f"{kind}: {exc}") from None
+    steps = _parse_steps(args.steps, explorer.n_steps)
+    out = Path(args.output)
+    try:
+        if out.suffix.lower() == ".html":
+            explorer.to_html(out, steps, title=f"{trace.scenario}: {trace.planner} planner")
+        elif out.suffix.lower() == ".gif":
+            explorer.save_gif(out, steps)
+        elif out.suffix:
+            raise UsageError(str(out), "-o", "must end in .html or .gif, or be a folder for PNGs")
+        else:
+            explorer.save_pngs(out, steps)
+    except OSError as exc:
+        raise UsageError(str(out), "-o", f"cannot write ({exc.strerror or exc})") from None
+    shown = len(steps) if steps is not None else explorer.n_steps
+    print(f"wrote {out} ({shown} steps of the {kind} explorer)")
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
+    """The ``namo-edu`` argument parser, one sub-command per ``cmd_*`` function.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        A parser whose errors are one line and exit code 2; the parsed namespace's
+        ``func`` is the command to run.
+
+    Examples
+    --------
+    >>> args = build_parser().parse_args(["plan", "scene.json", "-o", "plan.json"])
+    >>> args.planner, args.seed, args.max_level, args.func.__name__
+    ('straight', 0, 3, 'cmd_plan')
+    """
     p = _Parser(prog="namo-edu", description="Joint path and push planning among movable obstacles.")
     p.add_argument("--version", action="version", version=f"namo-edu {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -431,6 +656,13 @@ def build_parser() -> argparse.ArgumentParser:
     sh.add_argument("-o", "--output", required=True, help="picture.png or push.gif")
     sh.set_defaults(func=cmd_show)
 
+    ex = sub.add_parser("export", help="a saved trace as an offline HTML player, a GIF or PNGs")
+    ex.add_argument("trace", help="a trace file (namo-edu plan --trace)")
+    ex.add_argument("--explorer", choices=("search", "rrt", "placement", "idbfs"))
+    ex.add_argument("--steps", help="which steps, counted from 1: 5, 3:9 or 1,4,7 (default all)")
+    ex.add_argument("-o", "--output", required=True, help="player.html, steps.gif, or a folder")
+    ex.set_defaults(func=cmd_export)
+
     de = sub.add_parser("demo", help="the paper room at 37 %%: one push, as demo.png and demo.gif")
     de.add_argument("-o", "--output", default=".", help="folder for demo.png and demo.gif")
     de.add_argument("--seed", type=int, default=0)
@@ -439,6 +671,24 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``namo-edu`` command line (design §4.3).
+
+    Parameters
+    ----------
+    argv
+        The arguments after the program name; ``sys.argv[1:]`` if None.
+
+    Returns
+    -------
+    int
+        The exit code: 0 success; 1 no plan found or validation failed; 2 bad input, with
+        one line on stderr naming the file, the field and what is wrong; 130 interrupted.
+
+    Examples
+    --------
+    >>> main(["validate", "no-such-scene.json", "plan.json"])  # stderr: "... no such file"
+    2
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     func: Callable[[argparse.Namespace], int] = args.func

@@ -116,6 +116,17 @@ class SearchTrace:
     # ------------------------------------------------------------------ recording
 
     def state_id(self, state: WorldState) -> int:
+        """The index of ``state`` in :attr:`states`, adding it the first time it is seen.
+
+        Parameters
+        ----------
+        state
+            A world state.
+
+        Returns
+        -------
+        int
+        """
         i = self._state_index.get(state)
         if i is None:
             i = len(self.states)
@@ -124,13 +135,47 @@ class SearchTrace:
         return i
 
     def region_id(self, polygons: list[list[Point]]) -> int:
+        """Record a region (a footprint, a Level-2 sweep) and return its index.
+
+        Parameters
+        ----------
+        polygons
+            The region's polygons, vertices in cm.
+
+        Returns
+        -------
+        int
+        """
         self.regions.append(polygons)
         return len(self.regions) - 1
 
     def emit(self, kind: str, **data: Any) -> None:
+        """Record the next event.
+
+        Parameters
+        ----------
+        kind
+            ``depth``, ``placement``, ``subgoal``, ``queued``, ``level``, ``expand``,
+            ``push``, ``blocker``, ``pruned``, ``solved``, ``subgoal_failed``, ``shrink``
+            or ``plan``.
+        **data
+            Its plain-data fields (JSON-able).
+        """
         self.events.append(TraceEvent(kind, data))
 
     def add_node(self, node: TraceNode) -> TraceNode:
+        """Record a search-tree node; its ``id`` must be the next index.
+
+        Parameters
+        ----------
+        node
+            The node.
+
+        Returns
+        -------
+        TraceNode
+            The same node.
+        """
         assert node.id == len(self.nodes)
         self.nodes.append(node)
         return node
@@ -138,10 +183,22 @@ class SearchTrace:
     # ------------------------------------------------------------------ queries
 
     def __len__(self) -> int:
+        """The number of events (steps)."""
         return len(self.events)
 
     def node_at(self, step: int) -> TraceNode | None:
-        """The node the event at ``step`` concerns, or the latest one before it."""
+        """The node the event at ``step`` concerns, or the latest one before it.
+
+        Parameters
+        ----------
+        step
+            An event index.
+
+        Returns
+        -------
+        TraceNode or None
+            None before the first node.
+        """
         for k in range(min(step, len(self.events) - 1), -1, -1):
             n = self.events[k].node
             if n is not None:
@@ -149,12 +206,34 @@ class SearchTrace:
         return None
 
     def state_at(self, step: int) -> WorldState | None:
-        """The world state shown at ``step``: the state after the current node's push."""
+        """The world state shown at ``step``: the state after the current node's push.
+
+        Parameters
+        ----------
+        step
+            An event index.
+
+        Returns
+        -------
+        WorldState or None
+            The initial state before the first node; None for an empty trace.
+        """
         node = self.node_at(step)
         return self.states[node.after] if node else (self.states[0] if self.states else None)
 
     def queue_at(self, step: int) -> list[int]:
-        """Node ids waiting in the BFS queue after the event at ``step``, in order."""
+        """Node ids waiting in the BFS queue after the event at ``step``, in order.
+
+        Parameters
+        ----------
+        step
+            An event index.
+
+        Returns
+        -------
+        list of int
+            Front first (see :func:`namo_edu.narration.queue_items` for the objects).
+        """
         queue: list[int] = []
         for ev in self.events[: step + 1]:
             if ev.kind == "queued":
@@ -167,15 +246,42 @@ class SearchTrace:
         return queue
 
     def children(self, node_id: int) -> list[TraceNode]:
+        """The nodes hanging under ``node_id`` in the search tree.
+
+        Parameters
+        ----------
+        node_id
+            A node id.
+
+        Returns
+        -------
+        list of TraceNode
+        """
         return [n for n in self.nodes if n.parent == node_id]
 
     def steps(self, kind: str) -> Iterator[int]:
-        """Indices of the events of one kind (timeline markers)."""
+        """Indices of the events of one kind (timeline markers).
+
+        Parameters
+        ----------
+        kind
+            An event kind.
+
+        Returns
+        -------
+        Iterator of int
+        """
         return (k for k, ev in enumerate(self.events) if ev.kind == kind)
 
     # ------------------------------------------------------------------ JSON
 
     def to_dict(self) -> dict[str, Any]:
+        """The trace as a ``namo-edu/trace@1`` JSON document (with its scene).
+
+        Returns
+        -------
+        dict
+        """
         return {
             "format": TRACE_FORMAT,
             "scenario": self.scenario,
@@ -190,6 +296,26 @@ class SearchTrace:
 
     @classmethod
     def from_dict(cls, data: Any, source: str = "<trace>") -> SearchTrace:
+        """Read a ``namo-edu/trace@1`` document.
+
+        Parameters
+        ----------
+        data
+            The parsed JSON.
+        source
+            Named in errors (the file).
+
+        Returns
+        -------
+        SearchTrace
+
+        Raises
+        ------
+        TraceError
+            A wrong format or a malformed field.
+        namo_edu.model.ScenarioError
+            An invalid embedded scene.
+        """
         if not isinstance(data, dict) or data.get("format") != TRACE_FORMAT:
             raise TraceError(source, "format", f"must be {TRACE_FORMAT!r}")
         try:
@@ -211,10 +337,33 @@ class SearchTrace:
         return trace
 
     def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the trace as JSON, atomically.
+
+        Parameters
+        ----------
+        path
+            The file.
+        """
         write_json_atomic(path, self.to_dict())
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> SearchTrace:
+        """Read a trace file written by :meth:`save` (or ``namo-edu plan --trace``).
+
+        Parameters
+        ----------
+        path
+            The file.
+
+        Returns
+        -------
+        SearchTrace
+
+        Raises
+        ------
+        TraceError
+            An unreadable, non-JSON or malformed file.
+        """
         source = str(path)
         return cls.from_dict(parse_json_text(read_text(path, TraceError), source, TraceError), source)
 

@@ -32,7 +32,7 @@ import shapely
 
 from . import narration as nar
 from .geometry import overlapping, straight_path, swept_body
-from .model import Pose, Push, PushOutcome, Scenario, WorldState
+from .model import AREA_EPS, Pose, Push, PushOutcome, Scenario, WorldState, rectangle
 from .placement import OverlapMaps
 from .planners import FOOTPRINT_ANGLE, FOOTPRINT_STEP, densify
 from .trace import SearchTrace, TraceNode
@@ -80,7 +80,7 @@ def scene_of(trace: SearchTrace) -> Scenario:
     return trace.scene
 
 
-def figure_png(fig: Figure, dpi: float = 80) -> bytes:
+def figure_png(fig: Figure, dpi: float = 72) -> bytes:
     """The figure as PNG bytes.
 
     Parameters
@@ -96,11 +96,12 @@ def figure_png(fig: Figure, dpi: float = 80) -> bytes:
         A PNG file.
     """
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
+    # Light compression: encoding at the default level costs more than drawing.
+    fig.savefig(buf, format="png", dpi=dpi, pil_kwargs={"compress_level": 1})
     return buf.getvalue()
 
 
-def _figure(width: float, height: float, *, layout: Literal["constrained"] | None = "constrained") -> Figure:
+def _figure(width: float, height: float, *, layout: Literal["constrained"] | None = None) -> Figure:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -232,7 +233,7 @@ def _nodes_so_far(trace: SearchTrace, step: int) -> int:
 
 
 def draw_search_tree(
-    trace: SearchTrace, step: int, *, ax: Axes, current: int | None = None
+    trace: SearchTrace, step: int, *, ax: Axes, current: int | None = None, legend: bool = True
 ) -> list[Any]:
     """Draw the sub-goal tree of the node at ``step``, as far as the search had grown it.
 
@@ -246,6 +247,9 @@ def draw_search_tree(
         Axes to draw on.
     current
         The node to ring; by default the node the step concerns.
+    legend
+        Draw the legend of outcomes (the explorers show it as text beside the picture
+        instead: a matplotlib legend costs a third of a step's drawing time).
 
     Returns
     -------
@@ -306,7 +310,8 @@ def draw_search_tree(
                         textcoords="offset points", ha="center", fontsize=7)
     ax.set_xlim(x0 - 2.5, x1 + 0.3)
     ax.set_ylim(lowest - 0.5, 0.9)
-    ax.legend(loc="lower left", fontsize=7, frameon=False, ncol=2, bbox_to_anchor=(0.0, -0.02))
+    if legend:
+        ax.legend(loc="lower left", fontsize=7, frameon=False, ncol=2, bbox_to_anchor=(0.0, -0.02))
     return artists
 
 
@@ -385,7 +390,8 @@ def search_figure(
     node
         Show this node instead of the step's (a click on the tree).
     caption
-        Also write the header and the narration on the figure (for exported PNGs and GIFs).
+        Also write the header, the narration and the legend of outcomes on the figure (for
+        exported PNGs and GIFs).
     width
         Figure width in inches.
 
@@ -413,7 +419,7 @@ def search_figure(
     world_ax.set_xlabel("")
     world_ax.set_ylabel("")
     world_ax.set_title(f"world ({x1 - x0:g} × {y1 - y0:g} cm)", fontsize=9)
-    draw_search_tree(trace, step, ax=tree_ax, current=node)
+    draw_search_tree(trace, step, ax=tree_ax, current=node, legend=caption)
     tree_ax.set_title("search tree", fontsize=9)
     if caption:
         info = nar.step_info(trace, step)
@@ -498,18 +504,18 @@ def ordered_overlaps(scene: Scenario, state: WorldState, path: Sequence[Pose]) -
     list of str
     """
     poses = densify(tuple(path), FOOTPRINT_STEP * 5, FOOTPRINT_ANGLE * 5)
-    names = overlapping(scene, state, swept_body(poses, scene.robot))
+    bodies = np.array([shapely.Polygon(rectangle(p, scene.robot.length, scene.robot.width)) for p in poses])
+    names = overlapping(scene, state, shapely.union_all(bodies))
     first: dict[str, int] = {}
-    for k, p in enumerate(poses):
-        body = swept_body([p], scene.robot)
-        for nm in names:
-            if nm not in first and overlapping(scene, state, body).count(nm):
-                first[nm] = k
-    return sorted(names, key=lambda nm: (first.get(nm, len(poses)), nm))
+    for nm in names:
+        poly = shapely.Polygon(scene.polygons(state)[scene.index(nm)])
+        hits = np.flatnonzero(shapely.area(shapely.intersection(bodies, poly)) > AREA_EPS)
+        first[nm] = int(hits[0]) if hits.size else len(poses)
+    return sorted(names, key=lambda nm: (first[nm], nm))
 
 
 def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, caption: str = "",
-               width: float = 10.0) -> Figure:
+               width: float = 10.0, subgoals: Sequence[str] | None = None) -> Figure:
     """One rung of the shrink ladder and its two trees, or the hand-off to the push planner.
 
     Parameters
@@ -525,6 +531,8 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
         Text written under the figure (exports).
     width
         Figure width in inches.
+    subgoals
+        The hand-off's objects in order, if already computed (:func:`ordered_overlaps`).
 
     Returns
     -------
@@ -532,8 +540,11 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
     """
     scene = scene_of(trace)
     att = trace.rrt[attempt]
-    fig = _figure(width, 4.4 + (0.4 if caption else 0.0))
-    ladder_ax, world_ax = fig.subplots(1, 2, width_ratios=[0.8, 2.2])
+    height = 4.4 + (0.4 if caption else 0.0)
+    fig = _figure(width, height)
+    low = (0.75 if caption else 0.5) / height
+    ladder_ax = fig.add_axes((0.1, low, 0.17, 0.88 - low))
+    world_ax = fig.add_axes((0.31, low, 0.5, 0.88 - low))
     rungs = [(i, a) for i, a in enumerate(trace.rrt)
              if a["sample"] == att["sample"] and a["depth"] == att["depth"]]
     for i, a in rungs:
@@ -555,7 +566,7 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
     start = trace.states[0]
     if handoff and att.get("path"):
         path = [Pose(*p) for p in att["path"]]
-        names = ordered_overlaps(scene, start, path)
+        names = list(subgoals) if subgoals is not None else ordered_overlaps(scene, start, path)
         draw_world(scene, start, ax=world_ax, highlight=names)
         poses = densify(tuple(path), FOOTPRINT_STEP * 5, FOOTPRINT_ANGLE * 5)
         draw_footprint(swept_body(poses, scene.robot), ax=world_ax, label="full-size body swept")
@@ -616,8 +627,13 @@ def placement_figure(
     matplotlib.figure.Figure
     """
     a = float(maps.angles[angle_index])
-    fig = _figure(width, 3.6 + (0.4 if caption else 0.0))
-    occ_ax, mask_ax, map_ax = fig.subplots(1, 3, width_ratios=[1.0, 0.7, 1.2])
+    height = 3.6 + (0.4 if caption else 0.0)
+    fig = _figure(width, height)
+    low = (0.75 if caption else 0.35) / height
+    occ_ax = fig.add_axes((0.03, low, 0.28, 0.85 - low))
+    mask_ax = fig.add_axes((0.34, low, 0.18, 0.85 - low))
+    map_ax = fig.add_axes((0.55, low, 0.32, 0.85 - low))
+    bar_ax = fig.add_axes((0.89, low, 0.015, 0.85 - low))
     x0, y0, x1, y1 = scene.room
     ext = (x0, x1, y0, y1)
     occ_ax.imshow(maps.occupancy, origin="lower", extent=ext, cmap="Greys", interpolation="nearest")
@@ -630,7 +646,7 @@ def placement_figure(
     mask_ax.set_title(f"⊛ path mask at {nar.deg(a)}", fontsize=9)
     ov = np.where(maps.valid[angle_index], maps.overlap[angle_index], np.nan)
     im = map_ax.imshow(ov, origin="lower", extent=ext, cmap="viridis", interpolation="nearest")
-    fig.colorbar(im, ax=map_ax, shrink=0.8, label="overlap (cm²); blank: invalid")
+    fig.colorbar(im, cax=bar_ax, label="overlap (cm²); blank: invalid")
     map_ax.set_title("= overlap map (valid placements)", fontsize=9)
     step = float(np.min(np.diff(maps.angles))) if len(maps.angles) > 1 else math.pi
     near = [(k, s) for k, s in enumerate(samples)
@@ -718,7 +734,7 @@ def idbfs_figure(trace: SearchTrace, current: int | None = None, *, caption: str
 
     rounds = idbfs_rounds(trace) or [{"depth": 0, "step": 0, "nodes": [], "pushes": 0,
                                        "repeated": 0, "levels": {}}]
-    fig = _figure(width, 3.4 + (0.4 if caption else 0.0))
+    fig = _figure(width, 3.4 + (0.4 if caption else 0.0), layout="constrained")
     axes = fig.subplots(1, len(rounds), squeeze=False)[0]
     for idx, (ax, r) in enumerate(zip(axes, rounds, strict=True)):
         ax.set_axis_off()

@@ -41,6 +41,7 @@ class RRTExplorer(Explorer):
             self.steps_.append((i, False))
             if att["success"] and att.get("path"):
                 self.steps_.append((i, True))
+        self._subgoals: dict[int, list[str]] = {}
         self._rung = {i: shrink_step(float(att["area"])) for i, att in enumerate(trace.rrt)}
         marks = [(k, "▽", f"shrink step {self._rung[i]}") for k, (i, h) in enumerate(self.steps_)
                  if not h and self._rung[i] > 0]
@@ -54,13 +55,16 @@ class RRTExplorer(Explorer):
 
     def subgoals(self, k: int | None = None) -> list[str]:
         """At a hand-off step: the objects the full-size body overlaps, in order along the path."""
-        att = self.attempt(k)
-        path = [Pose(*p) for p in att.get("path") or []]  # type: ignore[attr-defined]
-        return ordered_overlaps(self.scene, self.trace.states[0], path) if path else []
+        i = self.steps_[self.cursor if k is None else k][0]
+        if i not in self._subgoals:
+            path = [Pose(*p) for p in self.trace.rrt[i].get("path") or []]
+            self._subgoals[i] = ordered_overlaps(self.scene, self.trace.states[0], path) if path else []
+        return self._subgoals[i]
 
     def render(self, k: int) -> bytes:
         i, handoff = self.steps_[k]
-        return figure_png(rrt_figure(self.trace, i, handoff=handoff))
+        names = self.subgoals(k) if handoff else None
+        return figure_png(rrt_figure(self.trace, i, handoff=handoff, subgoals=names))
 
     def header_text(self, k: int) -> str:
         i, handoff = self.steps_[k]

@@ -122,14 +122,26 @@ class SearchTreeExplorer(Explorer):
 
     # ------------------------------------------------------------------ layout
 
+    def _legend_html(self) -> str:
+        from ..views import OUTCOME_STYLE
+
+        glyph = {"o": "●", "*": "★", "^": "▲", "X": "✖", "x": "×", "s": "■", "D": "◆"}
+        items = [f'<span style="color:{colour}">{glyph[marker]}</span> {html.escape(nar.OUTCOMES[key][1])} '
+                 f"{html.escape(nar.OUTCOMES[key][0])}" for key, (marker, colour) in OUTCOME_STYLE.items()]
+        return ("<small><b>tree:</b> " + " · ".join(items) + " · ◯ ring: the current node · grey band: "
+                "beyond the IDBFS depth</small>")
+
     def _layout(self) -> list[W.Widget]:
+        legend = W.HTML(self._legend_html())
+        legend.add_class("namo-legend")
         quiz = W.VBox([self.question_text, W.HBox([self.guess, self.check_btn]), self.feedback])
         own = W.VBox([W.HBox([self.try_object, self.try_angle, self.try_btn]), self.try_text,
                       self.try_image])
         extras = W.Accordion(children=[quiz, own])
         extras.set_title(0, "Predict, then reveal")
         extras.set_title(1, "Try your own push")
-        return [*super()._layout()[:-1], W.HBox([self.controls, self.node_picker]), extras]
+        base = super()._layout()[:-1]
+        return [*base[:3], legend, *base[3:], W.HBox([self.controls, self.node_picker]), extras]
 
     # ------------------------------------------------------------------ the step
 
