@@ -39,7 +39,7 @@ _CSS = """
 
 
 class Explorer:
-    """A step-through view: ⏮ ◀ ▶ ⏭, Play/Pause, speed, a slider; starts paused.
+    """A step-through view: first, back, step, last, Play/Pause, speed, a slider; starts paused.
 
     Subclasses set the steps and implement :meth:`render` (the picture, pure in the step)
     and :meth:`header_text` / :meth:`narration_text`.
@@ -54,7 +54,8 @@ class Explorer:
     Attributes
     ----------
     first_btn, back_btn, step_btn, last_btn : ipywidgets.Button
-        "⏮", "◀ Back", "Step ▶", "⏭".
+        "|◀ first" (⏮), "◀ Back", "Step ▶", "last ▶|" (⏭): plain glyphs that every browser
+        font has.
     play : ipywidgets.Play
         Plays the steps in the browser (linked to the slider there).
     speed : ipywidgets.Dropdown
@@ -76,14 +77,15 @@ class Explorer:
             raise ValueError("an explorer needs at least one step")
         self.n_steps = n_steps
         self._cache: OrderedDict[tuple[Any, ...], bytes] = OrderedDict()
-        self.first_btn = W.Button(description="⏮", tooltip="first step", layout=W.Layout(width="48px"))
+        self.first_btn = W.Button(description="|◀ first", tooltip="first step", layout=W.Layout(width="80px"))
         self.back_btn = W.Button(description="◀ Back", tooltip="one step back")
         self.step_btn = W.Button(description="Step ▶", tooltip="one step forward")
-        self.last_btn = W.Button(description="⏭", tooltip="last step", layout=W.Layout(width="48px"))
+        self.last_btn = W.Button(description="last ▶|", tooltip="last step", layout=W.Layout(width="80px"))
         self.play = W.Play(min=0, max=n_steps - 1, value=0, interval=SPEEDS["1×"], description="Play")
         self.speed = W.Dropdown(options=list(SPEEDS), value="1×", description="speed",
                                 layout=W.Layout(width="140px"))
-        self.slider = W.IntSlider(min=0, max=n_steps - 1, value=0, description="step",
+        # No readout: the slider counts from 0, the header ("step 3/198") from 1.
+        self.slider = W.IntSlider(min=0, max=n_steps - 1, value=0, description="step", readout=False,
                                   continuous_update=False, layout=W.Layout(width="60%"))
         W.jslink((self.play, "value"), (self.slider, "value"))
         self.header = W.HTML()
@@ -143,9 +145,13 @@ class Explorer:
         return [W.HTML(_CSS), self.header, self.image, self.queue, self.narration, self.timeline,
                 self.slider, self.controls]
 
-    def render(self, k: int) -> bytes:
-        """The PNG of step ``k`` (pure in ``k``)."""
+    def render(self, k: int, caption: bool = False) -> bytes:
+        """The PNG of step ``k`` (pure in ``k``); with ``caption``, the texts drawn in (exports)."""
         raise NotImplementedError
+
+    def caption(self, k: int) -> str:
+        """Header and narration of step ``k`` in one line, for pictures that carry their text."""
+        return f"{self.header_text(k)}: {self.narration_text(k)}"
 
     def header_text(self, k: int) -> str:
         """The header of step ``k``."""
@@ -213,7 +219,7 @@ class Explorer:
         return out
 
     def save_pngs(self, folder: str | os.PathLike[str], steps: range | list[int] | None = None) -> list[Path]:
-        """Write one PNG per step and ``steps.txt`` (the narration of each, its alt text).
+        """Write one PNG per step (header and narration drawn in) and ``steps.txt`` (alt texts).
 
         Parameters
         ----------
@@ -234,7 +240,7 @@ class Explorer:
         for k in self._steps(steps):
             p = out / f"step_{k + 1:04d}.png"
             with atomic_path(p) as tmp:
-                tmp.write_bytes(self.png(k))
+                tmp.write_bytes(self.render(k, caption=True))
             paths.append(p)
             lines.append(f"{p.name}\t{self.header_text(k)}\t{self.narration_text(k)}")
         with atomic_path(out / "steps.txt") as tmp:
@@ -260,7 +266,8 @@ class Explorer:
         """
         from PIL import Image
 
-        frames = [Image.open(io.BytesIO(self.png(k))).convert("RGB") for k in self._steps(steps)]
+        frames = [Image.open(io.BytesIO(self.render(k, caption=True))).convert("RGB")
+                  for k in self._steps(steps)]
         size = frames[0].size
         frames = [f if f.size == size else f.resize(size) for f in frames]
         with atomic_path(path) as tmp:
@@ -304,8 +311,8 @@ _PLAYER = """<!doctype html>
 #text{min-height:3em}button{font-size:15px;margin-right:4px}</style></head>
 <body><h1>__TITLE__</h1>
 <div id="header"></div><img id="img" alt=""><p id="text" aria-live="polite"></p>
-<div><button id="first" title="first step">&#x23EE;</button><button id="back">&#x25C0; Back</button>
-<button id="step">Step &#x25B6;</button><button id="last" title="last step">&#x23ED;</button>
+<div><button id="first" title="first step">|&#x25C0; first</button><button id="back">&#x25C0; Back</button>
+<button id="step">Step &#x25B6;</button><button id="last" title="last step">last &#x25B6;|</button>
 <button id="play">Play</button>
 <input id="slider" type="range" min="0" value="0" style="width:50%" aria-label="step"></div>
 <p><small>Keys: &larr; / &rarr; step, Home / End, space plays. Made by namo_edu.</small></p>

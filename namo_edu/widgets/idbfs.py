@@ -38,8 +38,8 @@ class IDBFSExplorer(Explorer):
                                             for k, r in enumerate(self.rounds)])
         self.refresh()
 
-    def render(self, k: int) -> bytes:
-        return figure_png(idbfs_figure(self.trace, k))
+    def render(self, k: int, caption: bool = False) -> bytes:
+        return figure_png(idbfs_figure(self.trace, k, caption=self.caption(k) if caption else ""))
 
     def header_text(self, k: int) -> str:
         return f"IDBFS depth {self.rounds[k]['depth']} · round {k + 1}/{self.n_steps}"

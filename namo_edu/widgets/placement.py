@@ -81,8 +81,9 @@ class PlacementExplorer(Explorer):
         i, j = np.unravel_index(int(np.argmin(ov)), ov.shape)
         return float(self.maps.xs[j]), float(self.maps.ys[i]), float(ov[i, j])
 
-    def render(self, k: int) -> bytes:
-        return figure_png(placement_figure(self.scene, self.maps, k, samples=self.samples, used=self.used))
+    def render(self, k: int, caption: bool = False) -> bytes:
+        return figure_png(placement_figure(self.scene, self.maps, k, samples=self.samples, used=self.used,
+                                           caption=self.caption(k) if caption else ""))
 
     def header_text(self, k: int) -> str:
         return (f"angle {nar.deg(float(self.maps.angles[k]))} · "

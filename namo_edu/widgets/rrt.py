@@ -61,10 +61,11 @@ class RRTExplorer(Explorer):
             self._subgoals[i] = ordered_overlaps(self.scene, self.trace.states[0], path) if path else []
         return self._subgoals[i]
 
-    def render(self, k: int) -> bytes:
+    def render(self, k: int, caption: bool = False) -> bytes:
         i, handoff = self.steps_[k]
         names = self.subgoals(k) if handoff else None
-        return figure_png(rrt_figure(self.trace, i, handoff=handoff, subgoals=names))
+        return figure_png(rrt_figure(self.trace, i, handoff=handoff, subgoals=names,
+                                     caption=self.caption(k) if caption else ""))
 
     def header_text(self, k: int) -> str:
         i, handoff = self.steps_[k]

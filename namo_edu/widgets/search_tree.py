@@ -163,8 +163,13 @@ class SearchTreeExplorer(Explorer):
     def view_key(self, k: int) -> tuple[Any, ...]:
         return (k, self.selected)
 
-    def render(self, k: int) -> bytes:
-        return figure_png(search_figure(self.trace, self.event_index(k), node=self.selected))
+    def render(self, k: int, caption: bool = False) -> bytes:
+        fig = search_figure(self.trace, self.event_index(k), node=self.selected, caption=caption)
+        if caption:  # the explorer's own numbering, not the trace's
+            for text in fig.texts:
+                if text.get_text() == self.info(k).header:
+                    text.set_text(self.header_text(k))
+        return figure_png(fig)
 
     def header_text(self, k: int) -> str:
         head = self.info(k).header
