@@ -3,6 +3,31 @@
 Emeli & Cosgun's planners (RRT-Connect with a shrinking footprint, means-end BFS push
 planning with Level 1 / Level 2 search trees and Iterative-Deepening BFS) on a pymunk
 world, with search traces that notebooks and widgets replay step by step.
+
+The modules, bottom layer first (design §3); units are cm, rad and s throughout:
+
+* :mod:`namo_edu.model` — scenarios, poses, world states, pushes and their JSON files
+  (paper Sec. III);
+* :mod:`namo_edu.geometry` — footprints, overlaps, swept regions, collision checks;
+* :mod:`namo_edu.physics` — the only pymunk user: one simulated push (Sec. IV-B, V);
+* :mod:`namo_edu.scenarios` — the paper's experiment room (Sec. V) and teaching scenes;
+* :mod:`namo_edu.placement`, :mod:`namo_edu.rrt` — the straight path heuristic and the
+  shrinking RRT-Connect (Sec. IV-A);
+* :mod:`namo_edu.push_search` — means-end BFS push planning, Level 1, Level 2, …
+  (Sec. IV-B, IV-C);
+* :mod:`namo_edu.planners` — the ``rrt``, ``straight`` and ``mincol`` planners and
+  their plan files; :mod:`namo_edu.validate` re-checks a plan independently;
+* :mod:`namo_edu.trace` — the search trace every planner records;
+* :mod:`namo_edu.experiments` — Table I (Sec. V); :mod:`namo_edu.viz` — drawing;
+  :mod:`namo_edu.cli` — the ``namo-edu`` command.
+
+Examples
+--------
+>>> import namo_edu
+>>> from namo_edu import scenarios
+>>> scene = scenarios.fig3_scene()
+>>> isinstance(scene, namo_edu.Scenario), scene.names
+(True, ('o11', 'o12', 'o13', 'o14'))
 """
 
 from .model import (

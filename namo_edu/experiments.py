@@ -60,9 +60,12 @@ if TYPE_CHECKING:
 
 
 class ExperimentError(NamoError):
-    """Bad experiment input: unknown planner, clutter level, ablation or layout, a trial
-    count below one, an output folder that cannot be written, a results file that is not
-    ours."""
+    """Bad experiment input, naming the field.
+
+    An unknown planner, clutter level, ablation or layout, a trial count below one, an
+    output folder that cannot be written, a results file that is not ours. Takes the
+    arguments of :class:`~namo_edu.model.NamoError`.
+    """
 
 
 #: The ablations, each with the planners it applies to.
@@ -78,12 +81,14 @@ LAYOUTS = ("grid", "scatter")
 #: The paper's names of our planners.
 PAPER_NAMES = {"rrt": "RRT-Connect", "straight": "straight-line", "mincol": "minimal collision"}
 
-#: Table I of the paper: successes out of :data:`PAPER_TRIALS` at :data:`PAPER_CLUTTER`.
+#: The paper's Table I, successes out of :data:`PAPER_TRIALS` at
+#: :data:`~namo_edu.scenarios.PAPER_CLUTTER`.
 PAPER_TABLE_I: dict[str, tuple[int, ...]] = {
     "rrt": (10, 0, 0, 0, 0),
     "straight": (10, 4, 0, 0, 0),
     "mincol": (10, 10, 7, 5, 0),
 }
+#: Trials per planner and clutter level in the paper (Sec. V).
 PAPER_TRIALS = 10
 
 #: The keys of a result row, in this order. ``clutter`` is a fraction (0.37); ``seed``
@@ -105,6 +110,7 @@ TABLE_MD = "table.md"
 TABLE_CSV = "table.csv"
 SUCCESS_PNG = "success.png"
 
+#: The columns of ``table.csv``, one row per cell of :func:`summarise`.
 CSV_HEADER = (
     "label", "planner", "ablation", "layout", "clutter_pct", "successes", "trials", "success_rate",
     "ci_low", "ci_high", "median_time_s", "median_pushes", "paper_successes", "paper_trials",
@@ -119,6 +125,25 @@ Key = tuple[str, str, str, float, int, int]
 def clutter_fraction(value: Any, source: str = "trials", fld: str = "clutter") -> float:
     """A clutter level as a fraction in (0, 0.6]; values above 1 are read as percent.
 
+    Parameters
+    ----------
+    value
+        A fraction (0.37) or a percentage (37).
+    source, fld
+        Who asked and the field, for the error message.
+
+    Returns
+    -------
+    float
+        The fraction, rounded to 6 decimals.
+
+    Raises
+    ------
+    ExperimentError
+        If ``value`` is not a finite number, or not in (0, 0.6] once read as a fraction.
+
+    Examples
+    --------
     >>> clutter_fraction(37), clutter_fraction(0.37)
     (0.37, 0.37)
     """
@@ -137,6 +162,33 @@ class Trial:
     ``trial`` is the index among the trials of one clutter level; ``seed`` seeds the room
     (``paper_room(clutter, seed, layout=layout)``) and the planner. ``clutter`` may be
     given as a fraction (0.37) or in percent (37); it is stored as a fraction.
+
+    Parameters
+    ----------
+    planner
+        ``"rrt"``, ``"straight"`` or ``"mincol"``.
+    clutter
+        The clutter level, a fraction or a percentage.
+    trial
+        The trial's index at that clutter level, ≥ 0.
+    layout
+        ``"grid"`` or ``"scatter"`` (design §1).
+    seed
+        Seeds the room and the planner.
+    ablation
+        A name from :data:`ABLATIONS` that applies to ``planner`` (``"none"``: none).
+
+    Raises
+    ------
+    ExperimentError
+        For an unknown planner, layout or ablation, an ablation that does not apply to
+        the planner, a bad clutter level, or a trial index or seed that is not an integer.
+
+    Examples
+    --------
+    >>> t = Trial("mincol", 37, 2, "grid", 2, "no-shrink")
+    >>> t.clutter, t.label
+    (0.37, 'mincol (no-shrink)')
     """
 
     planner: str
@@ -171,7 +223,7 @@ class Trial:
 
     @property
     def label(self) -> str:
-        """The table's name for the planner: ``mincol`` or ``mincol (no-level2)``."""
+        """The table's name for the planner, ``mincol`` or ``mincol (no-level2)``."""
         return _label(self.planner, self.ablation)
 
 
@@ -190,6 +242,23 @@ def trial_seed(clutter: float, trial: int) -> int:
 
     Every clutter level's room is different (the square size changes), so the index alone
     is enough; it keeps the seed easy to pass to ``namo-edu scenario --seed``.
+
+    Parameters
+    ----------
+    clutter
+        The clutter level (unused: see above).
+    trial
+        The trial's index.
+
+    Returns
+    -------
+    int
+        The seed.
+
+    Examples
+    --------
+    >>> trial_seed(0.37, 4)
+    4
     """
     return trial
 
@@ -228,6 +297,11 @@ def trials(
     ablations
         Names from :data:`ABLATIONS`; each is run for the listed planners it applies to.
 
+    Returns
+    -------
+    list of Trial
+        Ordered by clutter level, trial, planner, ablation.
+
     Raises
     ------
     ExperimentError
@@ -265,6 +339,28 @@ def ablation_settings(ablation: str, settings: SearchSettings) -> SearchSettings
 
     ``no-level2``: ``max_level = min(1, max_level)``; ``no-shrink``: ``shrink = False``;
     ``no-idbfs``: ``idbfs = False`` (only depth L_max is searched).
+
+    Parameters
+    ----------
+    ablation
+        A name from :data:`ABLATIONS`.
+    settings
+        The base settings.
+
+    Returns
+    -------
+    SearchSettings
+        A changed copy (``settings`` itself for ``"none"``).
+
+    Raises
+    ------
+    ExperimentError
+        For an unknown ablation.
+
+    Examples
+    --------
+    >>> ablation_settings("no-level2", SearchSettings()).max_level
+    1
     """
     _check_ablation(ablation, "ablation_settings")
     if ablation == "no-level2":
@@ -282,6 +378,18 @@ def ablation_settings(ablation: str, settings: SearchSettings) -> SearchSettings
 def path_length(path: Sequence[Pose]) -> float:
     """Sum of the xy distances (cm) between consecutive poses.
 
+    Parameters
+    ----------
+    path
+        The poses.
+
+    Returns
+    -------
+    float
+        The length (cm); 0 for fewer than two poses.
+
+    Examples
+    --------
     >>> path_length([Pose(0, 0), Pose(3, 4), Pose(3, 0)])
     9.0
     """
@@ -289,7 +397,27 @@ def path_length(path: Sequence[Pose]) -> float:
 
 
 def total_displacement(scenario: Scenario, final: WorldState) -> float:
-    """Sum over objects of the distance (cm) between their initial and final centroids."""
+    """Sum over objects of the distance (cm) between their initial and final centroids.
+
+    Parameters
+    ----------
+    scenario
+        The scenario (the initial poses).
+    final
+        The state after the plan.
+
+    Returns
+    -------
+    float
+        The total displacement (cm).
+
+    Examples
+    --------
+    >>> from namo_edu import scenarios
+    >>> scene = scenarios.fig3_scene()
+    >>> total_displacement(scene, scene.initial_state())
+    0.0
+    """
     total = 0.0
     for o, poly in zip(scenario.obstacles, scenario.polygons(final), strict=True):
         (x0, y0), (x1, y1) = o.centroid, polygon_centroid(poly)
@@ -304,6 +432,18 @@ def run_trial(trial: Trial, settings: SearchSettings | None = None) -> dict[str,
     re-checks a success with the independent validator; a success it rejects is returned
     as ``success: false, validated: false`` with the validator's problems in ``reason``.
     A top-level function, so that worker processes and Dask workers can run it.
+
+    Parameters
+    ----------
+    trial
+        The trial.
+    settings
+        The base search settings; the paper's if None.
+
+    Returns
+    -------
+    dict
+        The row: the keys of :data:`ROW_KEYS`, in that order.
     """
     base = settings or SearchSettings()
     run_settings = ablation_settings(trial.ablation, base)
@@ -344,7 +484,19 @@ def run_trial(trial: Trial, settings: SearchSettings | None = None) -> dict[str,
 
 
 def row_key(row: Mapping[str, Any]) -> Key:
-    """The :attr:`Trial.key` of a row."""
+    """The :attr:`Trial.key` of a row.
+
+    Parameters
+    ----------
+    row
+        A result row.
+
+    Returns
+    -------
+    tuple
+        ``(planner, ablation, layout, clutter, trial, seed)``, clutter rounded as in
+        :func:`clutter_fraction`.
+    """
     return (row["planner"], row["ablation"], row["layout"], round(float(row["clutter"]), 6),
             int(row["trial"]), int(row["seed"]))
 
@@ -402,7 +554,23 @@ def _read_rows(path: Path) -> tuple[list[dict[str, Any]], int]:
 
 
 def load_rows(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
-    """The rows of a ``results.jsonl`` (or of the one in a folder), a torn last line dropped."""
+    """The rows of a ``results.jsonl`` (or of the one in a folder), a torn last line dropped.
+
+    Parameters
+    ----------
+    path
+        The file, or the folder that holds it.
+
+    Returns
+    -------
+    list of dict
+        The rows in file order; none if the file does not exist.
+
+    Raises
+    ------
+    ExperimentError
+        If the file cannot be read, or a line other than the last is not a result row.
+    """
     p = Path(path)
     if p.is_dir():
         p = p / RESULTS_FILE
@@ -410,8 +578,17 @@ def load_rows(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
 
 
 class TableRun(NamedTuple):
-    """What :func:`run_table` did: the rows of the trials asked for (in their order), how
-    many trials it ran now, and how many it found already done in ``results.jsonl``."""
+    """What :func:`run_table` did.
+
+    Parameters
+    ----------
+    rows
+        The rows of the trials asked for, in their order.
+    ran
+        How many trials it ran now.
+    skipped
+        How many it found already done in ``results.jsonl``.
+    """
 
     rows: list[dict[str, Any]]
     ran: int
@@ -489,6 +666,12 @@ def run_table(
 ) -> TableRun:
     """Run trials, appending each row to ``out_dir/results.jsonl``; resume where it stopped.
 
+    Each row is written as one line, flushed and fsynced as soon as its trial ends, so a
+    run stopped at any moment (Ctrl-C, ``kill -9``) leaves a valid file; a torn last line
+    is dropped when the file is read again. When every trial is done the file is rewritten
+    in trial order (rows of other trials that it held kept after them), so its content does
+    not depend on which worker finished first.
+
     Parameters
     ----------
     trial_list
@@ -504,20 +687,22 @@ def run_table(
         Any :class:`concurrent.futures.Executor`, e.g. a ``ProcessPoolExecutor`` or
         ``distributed.Client(...).get_executor()``; it is not shut down. Without one:
         a process pool of ``jobs`` workers when ``jobs > 1``, else in this process.
+    jobs
+        Worker processes when no ``executor`` is given (≥ 1).
     progress
         Show a tqdm bar with the ETA and each planner's successes so far.
-
-    Each row is written as one line, flushed and fsynced as soon as its trial ends, so a
-    run stopped at any moment (Ctrl-C, ``kill -9``) leaves a valid file; a torn last line
-    is dropped when the file is read again. When every trial is done the file is rewritten
-    in trial order (rows of other trials that it held kept after them), so its content does
-    not depend on which worker finished first.
 
     Returns
     -------
     TableRun
         The rows of ``trial_list`` in its order, the number of trials run now and the
         number skipped.
+
+    Raises
+    ------
+    ExperimentError
+        For no trials, a trial listed twice, ``jobs`` < 1, an output folder that cannot be
+        written or is in use by another run, or one that holds rows of other settings.
     """
     from tqdm.auto import tqdm
 
@@ -617,6 +802,27 @@ def _rows_of(
 def wilson_interval(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
     """The Wilson score interval of a success rate ``k/n`` (95 % for ``z = 1.96``).
 
+    Parameters
+    ----------
+    k
+        Successes, in [0, n].
+    n
+        Trials, ≥ 1.
+    z
+        The normal quantile of the confidence level.
+
+    Returns
+    -------
+    tuple of (float, float)
+        The interval's bounds, in [0, 1]; exactly 0 for ``k = 0`` and 1 for ``k = n``.
+
+    Raises
+    ------
+    ExperimentError
+        For ``n`` < 1, ``k`` outside [0, n], or ``z`` that is not positive.
+
+    Examples
+    --------
     >>> [round(b, 4) for b in wilson_interval(0, 10)]
     [0.0, 0.2775]
     """
@@ -639,6 +845,25 @@ class Summary:
 
     ``median_time_s`` is over every trial; ``median_pushes`` over the successes (None
     when there are none).
+
+    Parameters
+    ----------
+    planner
+        The planner.
+    ablation
+        Its ablation (``"none"``: none).
+    layout
+        The room layout.
+    clutter
+        The clutter level (a fraction).
+    successes
+        Trials that found a valid plan.
+    trials
+        Trials run.
+    median_time_s
+        Median planning time (s) over every trial.
+    median_pushes
+        Median pushes of the successful plans, or None.
     """
 
     planner: str
@@ -652,10 +877,12 @@ class Summary:
 
     @property
     def label(self) -> str:
+        """The table's name for the planner, ``mincol`` or ``mincol (no-level2)``."""
         return _label(self.planner, self.ablation)
 
     @property
     def rate(self) -> float:
+        """The success rate, ``successes / trials``."""
         return self.successes / self.trials
 
     @property
@@ -674,6 +901,29 @@ def summarise(rows: Iterable[Mapping[str, Any]]) -> list[Summary]:
 
     Ordered by planner (:data:`~namo_edu.planners.PLANNERS`), ablation
     (:data:`ABLATIONS`), then clutter. Rows must all be of one layout.
+
+    Parameters
+    ----------
+    rows
+        Result rows (:data:`ROW_KEYS`).
+
+    Returns
+    -------
+    list of Summary
+        One per (planner, ablation, clutter level).
+
+    Raises
+    ------
+    ExperimentError
+        For a row that is not a result row, a trial listed twice, or rows of two layouts.
+
+    Examples
+    --------
+    >>> rows = [{**dict.fromkeys(ROW_KEYS), "planner": "rrt", "ablation": "none", "layout": "grid",
+    ...          "clutter": 0.18, "trial": i, "seed": i, "success": i < 3, "time_s": 1.0, "pushes": 0}
+    ...         for i in range(4)]
+    >>> [(s.label, s.successes, s.trials, s.rate) for s in summarise(rows)]
+    [('rrt', 3, 4, 0.75)]
     """
     groups: dict[tuple[str, str, float], list[Mapping[str, Any]]] = {}
     seen: set[Key] = set()
@@ -746,6 +996,26 @@ def write_table_md(
     States the layout, the trials per clutter level, the seeds and the search settings;
     a second table gives the success rate's 95 % Wilson interval, the median planning time
     and the median pushes of the successful plans. Cells of clutter levels not run are "—".
+
+    Parameters
+    ----------
+    rows
+        Result rows, all of one layout.
+    out_dir
+        The folder (created if missing).
+    settings
+        The settings the rows were planned with, stated in the table ("not recorded" if
+        None).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    ExperimentError
+        For no rows, rows :func:`summarise` refuses, or a folder that cannot be written.
     """
     summary = summarise(rows)
     if not summary:
@@ -815,6 +1085,23 @@ def write_table_csv(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLik
     """Write ``out_dir/table.csv``: one line per cell of :func:`summarise` (:data:`CSV_HEADER`).
 
     ``paper_successes`` / ``paper_trials`` are filled where the paper has the cell.
+
+    Parameters
+    ----------
+    rows
+        Result rows, all of one layout.
+    out_dir
+        The folder (created if missing).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    ExperimentError
+        For rows :func:`summarise` refuses, or a folder that cannot be written.
     """
     out = Path(out_dir)
     _prepare_folder(out)
@@ -852,6 +1139,23 @@ def plot_success(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[s
     sideways so they do not hide each other); the paper's Table I points are open diamonds
     joined by dotted lines, labelled ``"paper: <planner>"``, in the colour of our planner.
     Returns the figure (Agg canvas, no pyplot).
+
+    Parameters
+    ----------
+    rows
+        Result rows, all of one layout.
+    out_dir
+        The folder (created if missing).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure written to ``out_dir/success.png``.
+
+    Raises
+    ------
+    ExperimentError
+        For no rows, rows :func:`summarise` refuses, or a folder that cannot be written.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -902,7 +1206,27 @@ def write_report(
     rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[str],
     settings: SearchSettings | None = None,
 ) -> dict[str, Path]:
-    """Write ``table.md``, ``table.csv`` and ``success.png`` into ``out_dir``."""
+    """Write ``table.md``, ``table.csv`` and ``success.png`` into ``out_dir``.
+
+    Parameters
+    ----------
+    rows
+        Result rows, all of one layout.
+    out_dir
+        The folder (created if missing).
+    settings
+        The settings the rows were planned with (see :func:`write_table_md`).
+
+    Returns
+    -------
+    dict
+        The paths of the files written, under the keys ``"md"``, ``"csv"`` and ``"png"``.
+
+    Raises
+    ------
+    ExperimentError
+        As :func:`write_table_md`.
+    """
     out = Path(out_dir)
     paths = {"md": write_table_md(rows, out, settings), "csv": write_table_csv(rows, out)}
     plot_success(rows, out)
@@ -915,7 +1239,25 @@ def write_report(
 
 @dataclass(frozen=True, slots=True)
 class Preset:
-    """A named table: planners, clutter levels, trials, layout, ablations and settings."""
+    """A named table: planners, clutter levels, trials, layout, ablations and settings.
+
+    Parameters
+    ----------
+    name
+        The preset's name, a key of :data:`PRESETS`.
+    planners
+        The planners to run.
+    clutter
+        The clutter levels (fractions).
+    n_trials
+        Trials per clutter level.
+    layout
+        ``"grid"`` or ``"scatter"``.
+    ablations
+        The ablations to run (``"none"`` for the planners as they are).
+    settings
+        The base search settings.
+    """
 
     name: str
     planners: tuple[str, ...]
@@ -926,9 +1268,22 @@ class Preset:
     settings: SearchSettings
 
     def trials(self) -> list[Trial]:
+        """The preset's trials, as :func:`trials` orders them.
+
+        Returns
+        -------
+        list of Trial
+            Every run of the table.
+
+        Examples
+        --------
+        >>> len(preset("quick").trials())  # 3 planners × 2 clutter levels × 2 trials
+        12
+        """
         return trials(self.planners, self.clutter, self.n_trials, self.layout, self.ablations)
 
 
+#: The named tables, ``quick`` (a two-minute check) and ``paper`` (Table I, Sec. V).
 PRESETS: dict[str, Preset] = {
     # Two minutes at most on two cores: 12 plans with small budgets.
     "quick": Preset("quick", PLANNERS, (0.18, 0.37), 2, "grid", ("none",),
@@ -940,7 +1295,28 @@ QUICK = PRESETS["quick"]
 
 
 def preset(name: str) -> Preset:
-    """A preset of :data:`PRESETS` by name."""
+    """A preset of :data:`PRESETS` by name.
+
+    Parameters
+    ----------
+    name
+        ``"quick"`` or ``"paper"``.
+
+    Returns
+    -------
+    Preset
+        The preset.
+
+    Raises
+    ------
+    ExperimentError
+        For an unknown name.
+
+    Examples
+    --------
+    >>> preset("paper").n_trials, preset("paper").clutter
+    (10, (0.18, 0.37, 0.43, 0.49, 0.56))
+    """
     try:
         return PRESETS[name]
     except KeyError:

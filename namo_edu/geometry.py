@@ -31,26 +31,123 @@ BoolArray = NDArray[np.bool_]
 
 
 def polygon(vertices: Sequence[Point]) -> Polygon:
+    """A shapely polygon of an object's (or any) vertices.
+
+    Parameters
+    ----------
+    vertices
+        The corners (cm), in order.
+
+    Returns
+    -------
+    shapely.Polygon
+        The polygon.
+
+    Examples
+    --------
+    >>> polygon([(0, 0), (2, 0), (2, 1)]).area
+    1.0
+    """
     return Polygon(vertices)
 
 
 def room_polygon(room: Room) -> Polygon:
+    """The room ``R`` as a shapely box.
+
+    Parameters
+    ----------
+    room
+        ``(xmin, ymin, xmax, ymax)`` (cm).
+
+    Returns
+    -------
+    shapely.Polygon
+        The room's rectangle.
+
+    Examples
+    --------
+    >>> room_polygon((0.0, 0.0, 19.0, 38.0)).area
+    722.0
+    """
     x0, y0, x1, y1 = room
     return shapely.box(x0, y0, x1, y1)
 
 
 def robot_body(pose: Pose, robot: RobotSpec, scale: float = 1.0) -> Polygon:
-    """The robot rectangle at ``pose``; ``scale`` multiplies both sides (shrinking, Sec. IV-A)."""
+    """The robot rectangle at ``pose``; ``scale`` multiplies both sides (shrinking, Sec. IV-A).
+
+    Parameters
+    ----------
+    pose
+        The body's centre and heading; its length lies along the heading.
+    robot
+        The full-size body.
+    scale
+        Multiplies both sides: the area shrinks by ``scale²`` (one shrink step is
+        ``scale = √0.9``).
+
+    Returns
+    -------
+    shapely.Polygon
+        The body's rectangle.
+
+    Examples
+    --------
+    >>> robot_body(Pose(0.0, 0.0, 0.0), RobotSpec()).area  # 4.5 × 2.25 cm
+    10.125
+    >>> round(robot_body(Pose(0.0, 0.0, 0.0), RobotSpec(), math.sqrt(0.9)).area, 4)
+    9.1125
+    """
     return Polygon(rectangle(pose, robot.length * scale, robot.width * scale))
 
 
 def straight_path(center: Point, angle: float, path: PathSpec) -> Polygon:
-    """The straight path footprint ``O_n``: a ``path.length`` × ``path.width`` rectangle."""
+    """The straight path footprint ``O_n``: a ``path.length`` × ``path.width`` rectangle.
+
+    Parameters
+    ----------
+    center
+        The path's centre (cm).
+    angle
+        The direction of its length (rad).
+    path
+        Its size.
+
+    Returns
+    -------
+    shapely.Polygon
+        The footprint the straight-line planner clears (paper Sec. IV-B).
+
+    Examples
+    --------
+    >>> straight_path((9.5, 4.0), 0.0, PathSpec()).bounds
+    (0.75, 3.25, 18.25, 4.75)
+    """
     return Polygon(rectangle(Pose(center[0], center[1], angle), path.length, path.width))
 
 
 def path_ends(center: Point, angle: float, path: PathSpec) -> tuple[Pose, Pose]:
-    """Start and goal ends of a straight path (on its centre line)."""
+    """Start and goal ends of a straight path (on its centre line).
+
+    Parameters
+    ----------
+    center
+        The path's centre (cm).
+    angle
+        The direction of its length (rad), from the start end to the goal end.
+    path
+        Its size.
+
+    Returns
+    -------
+    tuple of (Pose, Pose)
+        The start end and the goal end, both heading along ``angle``.
+
+    Examples
+    --------
+    >>> path_ends((9.5, 4.0), 0.0, PathSpec())
+    (Pose(x=0.75, y=4.0, theta=0.0), Pose(x=18.25, y=4.0, theta=0.0))
+    """
     h = path.length / 2.0
     c, s = math.cos(angle), math.sin(angle)
     return (
@@ -60,16 +157,82 @@ def path_ends(center: Point, angle: float, path: PathSpec) -> tuple[Pose, Pose]:
 
 
 def swept_body(poses: Iterable[Pose], robot: RobotSpec, scale: float = 1.0) -> BaseGeometry:
-    """Union of the robot body over ``poses``: the footprint of a path (Sec. IV-A)."""
+    """Union of the robot body over ``poses``: the footprint of a path (Sec. IV-A).
+
+    The minimal collision planner clears this footprint, swept by the full-size body along
+    the poses of a path the shrunk body found. The poses must be dense enough for the
+    union to cover the motion between them (``planners.densify``).
+
+    Parameters
+    ----------
+    poses
+        The path's poses.
+    robot
+        The body.
+    scale
+        Multiplies both sides of the body (1: full size).
+
+    Returns
+    -------
+    shapely.geometry.base.BaseGeometry
+        A polygon (or multipolygon, for poses far apart); empty for no poses.
+
+    Examples
+    --------
+    >>> swept_body([Pose(0.0, 0.0, 0.0), Pose(1.0, 0.0, 0.0)], RobotSpec()).area  # 5.5 × 2.25
+    12.375
+    """
     return shapely.union_all([robot_body(p, robot, scale) for p in poses])
 
 
 def overlap_area(a: BaseGeometry, b: BaseGeometry) -> float:
+    """The area (cm²) of the intersection of two regions.
+
+    Parameters
+    ----------
+    a, b
+        Two shapely geometries.
+
+    Returns
+    -------
+    float
+        The area they share; 0 for regions that only touch.
+
+    Examples
+    --------
+    >>> overlap_area(shapely.box(0, 0, 2, 2), shapely.box(1, 1, 3, 3))
+    1.0
+    """
     return float(a.intersection(b).area)
 
 
 def overlapping(scenario: Scenario, state: WorldState, region: BaseGeometry) -> tuple[str, ...]:
-    """Names of the objects whose overlap with ``region`` exceeds :data:`AREA_EPS`."""
+    """Names of the objects whose overlap with ``region`` exceeds :data:`~namo_edu.model.AREA_EPS`.
+
+    With a footprint as ``region`` these are the sub-goals; a sub-goal succeeds when their
+    number goes down (paper Sec. IV-C).
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    state
+        The object poses.
+    region
+        The region, e.g. a footprint; it is prepared in place for fast repeated tests.
+
+    Returns
+    -------
+    tuple of str
+        The names, in object order.
+
+    Examples
+    --------
+    >>> from namo_edu import scenarios
+    >>> scene = scenarios.fig3_scene()
+    >>> overlapping(scene, scene.initial_state(), straight_path((9.5, 4.0), 0.0, scene.path))
+    ('o11', 'o13')
+    """
     shapely.prepare(region)
     out = []
     for obstacle, verts in zip(scenario.obstacles, scenario.polygons(state), strict=True):
@@ -80,7 +243,24 @@ def overlapping(scenario: Scenario, state: WorldState, region: BaseGeometry) -> 
 
 
 def swept_region(polygons: Iterable[Sequence[Point]]) -> BaseGeometry:
-    """Convex hull of an object's poses along a straight push: the region it swept."""
+    """Convex hull of an object's poses along a straight push: the region it swept.
+
+    Parameters
+    ----------
+    polygons
+        The object's polygon at two or more poses along the push (a translation, so the
+        hull of the first and last is the whole sweep).
+
+    Returns
+    -------
+    shapely.geometry.base.BaseGeometry
+        The convex hull of all their vertices.
+
+    Examples
+    --------
+    >>> swept_region([[(0, 0), (1, 0), (1, 1), (0, 1)], [(3, 0), (4, 0), (4, 1), (3, 1)]]).area
+    4.0
+    """
     pts = [p for poly in polygons for p in poly]
     return shapely.MultiPoint(pts).convex_hull
 
@@ -88,7 +268,36 @@ def swept_region(polygons: Iterable[Sequence[Point]]) -> BaseGeometry:
 def clearing_distance(
     vertices: Sequence[Point], angle: float, region: BaseGeometry, cap: float
 ) -> float:
-    """How far the polygon must translate along ``angle`` to leave ``region`` (≤ ``cap``)."""
+    """How far the polygon must translate along ``angle`` to leave ``region`` (≤ ``cap``).
+
+    Steps forward to the first sample clear of the region (a footprint need not be
+    convex), then bisects; the answer is within about 1e-9 of the true distance.
+
+    Parameters
+    ----------
+    vertices
+        The polygon (cm).
+    angle
+        The direction of translation (rad).
+    region
+        The region to leave.
+    cap
+        The longest distance considered (cm).
+
+    Returns
+    -------
+    float
+        The distance (cm): 0 if the polygon does not overlap the region, ``cap`` if it
+        still overlaps it there.
+
+    Examples
+    --------
+    >>> square = rectangle(Pose(0.0, 0.0), 2.0, 2.0)
+    >>> round(clearing_distance(square, 0.0, shapely.box(-1, -1, 3, 1), 10.0), 3)
+    4.0
+    >>> clearing_distance(square, 0.0, shapely.box(5, 5, 6, 6), 10.0)
+    0.0
+    """
     poly = Polygon(vertices)
     if overlap_area(poly, region) <= AREA_EPS:
         return 0.0
@@ -127,6 +336,31 @@ def push_sweep(
 
     Level 2 (paper Sec. IV-B) moves the blocking object out of this region — "the path of
     o13" — before the Level-1 object's pushes are retried.
+
+    Parameters
+    ----------
+    vertices
+        The Level-1 object's polygon (cm).
+    angle
+        The direction of its push (rad).
+    region
+        The region it must leave (the footprint, or the region of the level above).
+    cap
+        The longest push considered (cm).
+    margin
+        Extra distance (cm) beyond :func:`clearing_distance`, so that the object ends
+        clear of ``region`` and not just touching it.
+
+    Returns
+    -------
+    shapely.geometry.base.BaseGeometry
+        The convex hull of the object before and after that translation.
+
+    Examples
+    --------
+    >>> square = rectangle(Pose(0.0, 0.0), 2.0, 2.0)
+    >>> [round(b, 3) for b in push_sweep(square, 0.0, shapely.box(-1, -1, 3, 1), 10.0).bounds]
+    [-1.0, -1.0, 5.1, 1.0]
     """
     d = min(cap, clearing_distance(vertices, angle, region, cap) + margin)
     ux, uy = math.cos(angle), math.sin(angle)
@@ -140,6 +374,24 @@ def penetration_depth(a: Sequence[Point], b: Sequence[Point]) -> float:
     Zero or less means they are disjoint or touching. The paper's end-state condition 1
     (no objects intersect) is checked with this against a small tolerance, since a
     simulated resting contact sits a hair inside (pymunk's collision slop).
+
+    Parameters
+    ----------
+    a, b
+        The two convex polygons' corners (cm).
+
+    Returns
+    -------
+    float
+        The penetration depth (cm); negative: minus the gap along the best separating axis.
+
+    Examples
+    --------
+    >>> square = rectangle(Pose(0.0, 0.0), 2.0, 2.0)
+    >>> penetration_depth(square, rectangle(Pose(1.5, 0.0), 2.0, 2.0))
+    0.5
+    >>> penetration_depth(square, rectangle(Pose(3.0, 0.0), 2.0, 2.0))
+    -1.0
     """
     best = math.inf
     for poly in (a, b):
@@ -158,7 +410,25 @@ def penetration_depth(a: Sequence[Point], b: Sequence[Point]) -> float:
 
 
 def outside_distance(vertices: Sequence[Point], room: Room) -> float:
-    """How far the polygon reaches outside the room (0 if inside)."""
+    """How far the polygon reaches outside the room (0 if inside).
+
+    Parameters
+    ----------
+    vertices
+        The polygon (cm).
+    room
+        ``(xmin, ymin, xmax, ymax)`` (cm).
+
+    Returns
+    -------
+    float
+        The largest distance (cm) of a vertex beyond a wall, or 0.
+
+    Examples
+    --------
+    >>> outside_distance(rectangle(Pose(0.5, 5.0), 2.0, 2.0), (0.0, 0.0, 19.0, 38.0))
+    0.5
+    """
     x0, y0, x1, y1 = room
     return max([0.0] + [max(x0 - x, x - x1, y0 - y, y - y1) for x, y in vertices])
 
@@ -169,7 +439,21 @@ class CollisionChecker:
     The separating-axis theorem, vectorised with numpy: a rectangle and a convex polygon are
     disjoint if their projections are disjoint on one of the rectangle's two axes or one of
     the polygon's edge normals. Touching (penetration under ``tol``) is not a collision.
+    The objects are fixed when the checker is made: a planner makes one per world state.
 
+    Parameters
+    ----------
+    scenario
+        The scenario: its room (the walls) and objects.
+    state
+        The object poses to check against.
+    ignore
+        Names of objects to leave out (e.g. those under the start or goal body).
+    tol
+        Penetration (cm) below which a contact is a touch, not a collision.
+
+    Examples
+    --------
     >>> from namo_edu import scenarios
     >>> scene = scenarios.fig3_scene()
     >>> checker = CollisionChecker(scene, scene.initial_state())
@@ -208,7 +492,25 @@ class CollisionChecker:
         self._radius = np.linalg.norm(verts - self._center[:, None, :], axis=-1).max(axis=1)
 
     def collides(self, poses: FloatArray, length: float, width: float) -> BoolArray:
-        """``poses`` (N, 3) → (N,) booleans: the rectangle collides with an object or a wall."""
+        """``poses`` (N, 3) → (N,) booleans: the rectangle collides with an object or a wall.
+
+        The ``collision_fn`` of RRT-Connect (:func:`namo_edu.rrt.plan_path`) is this with
+        the body's (scaled) size bound in.
+
+        Parameters
+        ----------
+        poses
+            Rows ``(x, y, theta)`` (cm, rad) of the rectangle's centre and heading.
+        length
+            Rectangle side along the heading (cm); 0 with ``width`` 0 checks a point.
+        width
+            Rectangle side across the heading (cm).
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            True where the rectangle at that pose overlaps an object or leaves the room.
+        """
         q = np.asarray(poses, dtype=float).reshape(-1, 3)
         hl, hw = 0.5 * length, 0.5 * width
         c, s = np.cos(q[:, 2]), np.sin(q[:, 2])

@@ -35,7 +35,30 @@ AREA_EPS = 1e-6
 
 
 class NamoError(ValueError):
-    """Bad input: one line that names the file, the field and the problem."""
+    """Bad input: one line that names the file, the field and the problem.
+
+    The message reads ``"<source>: <field>: <problem>"`` (``"<source>: <problem>"`` when
+    no single field is at fault). The three parts are kept as attributes of the same
+    names, so callers can re-word them (the command line turns ``max_level`` into
+    ``--max-level``); ``namo-edu`` prints the message and exits with code 2.
+
+    Parameters
+    ----------
+    source
+        The file, command or function the bad input came to.
+    field
+        The field that holds the bad value, e.g. ``"obstacles[3].vertices"``, or ``""``.
+    problem
+        What is wrong with it.
+
+    Examples
+    --------
+    >>> err = NamoError("scene.json", "room", "must have 4 numbers, got 3")
+    >>> str(err), err.field
+    ('scene.json: room: must have 4 numbers, got 3', 'room')
+    >>> str(NamoError("scene.json", "", "no such file"))
+    'scene.json: no such file'
+    """
 
     def __init__(self, source: str, field: str, problem: str) -> None:
         self.source = source
@@ -45,7 +68,13 @@ class NamoError(ValueError):
 
 
 class ScenarioError(NamoError):
-    """An invalid scenario file or scenario value."""
+    """An invalid scenario file or scenario value.
+
+    Raised by :func:`load_scenario` and :func:`scenario_from_dict` for every invalid value
+    of a ``namo-edu/scenario@1`` file (design §4.1), and by the scenario builders of
+    :mod:`namo_edu.scenarios` for impossible arguments. Takes the arguments of
+    :class:`NamoError`.
+    """
 
 
 # ---------------------------------------------------------------------------- data
@@ -53,13 +82,35 @@ class ScenarioError(NamoError):
 
 @dataclass(frozen=True, slots=True)
 class Pose:
-    """A pose in SE(2): position in cm, heading ``theta`` in rad."""
+    """A pose in SE(2): position in cm, heading ``theta`` in rad.
+
+    Parameters
+    ----------
+    x : float
+        Position along the room's x axis (cm).
+    y : float
+        Position along the room's y axis (cm).
+    theta : float
+        Heading (rad), counter-clockwise from the x axis; 0 by default.
+
+    Examples
+    --------
+    >>> Pose(1.5, 4.0).as_list()
+    [1.5, 4.0, 0.0]
+    """
 
     x: float
     y: float
     theta: float = 0.0
 
     def as_list(self) -> list[float]:
+        """The pose as the JSON files write it.
+
+        Returns
+        -------
+        list of float
+            ``[x, y, theta]``.
+        """
         return [self.x, self.y, self.theta]
 
 
@@ -73,6 +124,25 @@ class Obstacle:
     The object's own frame has its origin at the polygon's centroid (its centre of mass:
     all objects have equal density, paper Sec. V), so its initial pose is
     ``Pose(cx, cy, 0)``.
+
+    Parameters
+    ----------
+    name : str
+        The object's name (``"o13"``), unique in its scenario.
+    vertices : tuple of (float, float)
+        The convex polygon's corners (cm) in world coordinates at the initial state,
+        counter-clockwise or clockwise.
+    movable : bool
+        False for an object that cannot be pushed (a fixed object: it stops a push by
+        termination rule (1), paper Sec. IV-B); True by default.
+
+    Examples
+    --------
+    >>> box = Obstacle("o1", ((0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (0.0, 1.0)))
+    >>> box.centroid, box.area
+    ((1.0, 0.5), 2.0)
+    >>> box.placed(Pose(5.0, 5.0, 0.0))
+    ((4.0, 4.5), (6.0, 4.5), (6.0, 5.5), (4.0, 5.5))
     """
 
     name: str
@@ -81,29 +151,56 @@ class Obstacle:
 
     @property
     def centroid(self) -> Point:
+        """The polygon's centroid (cm), the origin of the object's frame."""
         return polygon_centroid(self.vertices)
 
     @property
     def area(self) -> float:
+        """The polygon's area (cm²)."""
         return abs(polygon_signed_area(self.vertices))
 
     @property
     def local_vertices(self) -> tuple[Point, ...]:
-        """Counter-clockwise vertices relative to the centroid (the body frame)."""
+        """The vertices relative to the centroid (the body frame), in the order given.
+
+        Keeping the order (clockwise stays clockwise) makes :meth:`placed` a rigid motion of
+        :attr:`vertices`: vertex ``i`` of a plan file's ``final_obstacles`` is vertex ``i``
+        of the scenario file. Every consumer (SAT tests, shapely, pymunk's hull) is
+        indifferent to the orientation.
+        """
         cx, cy = self.centroid
-        pts = [(x - cx, y - cy) for x, y in self.vertices]
-        if polygon_signed_area(self.vertices) < 0:
-            pts.reverse()
-        return tuple(pts)
+        return tuple((x - cx, y - cy) for x, y in self.vertices)
 
     def placed(self, pose: Pose) -> tuple[Point, ...]:
-        """The polygon's world vertices when the object is at ``pose``."""
+        """The polygon's world vertices when the object is at ``pose``.
+
+        Parameters
+        ----------
+        pose
+            The pose of the object's frame (its centroid, cm, and its rotation, rad).
+
+        Returns
+        -------
+        tuple of (float, float)
+            The corners (cm), in the order of :attr:`vertices`.
+        """
         return place_points(self.local_vertices, pose)
 
 
 @dataclass(frozen=True, slots=True)
 class RobotSpec:
-    """The robot (human-robot team) body: a ``length`` × ``width`` rectangle, length along θ."""
+    """The robot (human-robot team) body: a ``length`` × ``width`` rectangle, length along θ.
+
+    The defaults are the paper's rigid body (Sec. V); shrinking scales both sides
+    (Sec. IV-A).
+
+    Parameters
+    ----------
+    length : float
+        Side along the heading (cm); 4.5 by default.
+    width : float
+        Side across the heading (cm); 2.25 by default.
+    """
 
     length: float = 4.5
     width: float = 2.25
@@ -111,7 +208,15 @@ class RobotSpec:
 
 @dataclass(frozen=True, slots=True)
 class PathSpec:
-    """The straight path ``O_n`` of the straight-line planner (paper Sec. V)."""
+    """The straight path ``O_n`` of the straight-line planner (paper Sec. V).
+
+    Parameters
+    ----------
+    length : float
+        Length along the path (cm); 17.5 by default.
+    width : float
+        Width across it (cm); 1.5 by default.
+    """
 
     length: float = 17.5
     width: float = 1.5
@@ -119,7 +224,15 @@ class PathSpec:
 
 @dataclass(frozen=True, slots=True)
 class PusherSpec:
-    """The pusher ``O_g``: ``depth`` along the push direction, ``width`` across it."""
+    """The pusher ``O_g``: ``depth`` along the push direction, ``width`` across it.
+
+    Parameters
+    ----------
+    depth : float
+        Side along the push direction (cm); 1 by default (paper Sec. V).
+    width : float
+        Side across the push direction (cm); 4 by default.
+    """
 
     depth: float = 1.0
     width: float = 4.0
@@ -130,11 +243,38 @@ Room = tuple[float, float, float, float]
 
 @dataclass(frozen=True, slots=True)
 class WorldState:
-    """Poses of every object, in the scenario's object order (paper Sec. III: ``q``)."""
+    """Poses of every object, in the scenario's object order (paper Sec. III: ``q``).
+
+    Objects are stationary between pushes, so this is all a search node needs
+    (design §3.1). States are frozen and hashable: searches use them as dictionary keys.
+
+    Parameters
+    ----------
+    poses : tuple of Pose
+        One pose per object of the scenario, in :attr:`Scenario.obstacles` order.
+    """
 
     poses: tuple[Pose, ...]
 
     def replace(self, changes: Mapping[int, Pose]) -> WorldState:
+        """A copy of this state with some objects moved.
+
+        Parameters
+        ----------
+        changes
+            New poses by object index (:meth:`Scenario.index` gives the index of a name).
+
+        Returns
+        -------
+        WorldState
+            The new state; this one is unchanged.
+
+        Examples
+        --------
+        >>> q = WorldState((Pose(0, 0), Pose(1, 1)))
+        >>> q.replace({1: Pose(2, 2)}).poses
+        (Pose(x=0, y=0, theta=0.0), Pose(x=2, y=2, theta=0.0))
+        """
         poses = list(self.poses)
         for i, p in changes.items():
             poses[i] = p
@@ -143,7 +283,37 @@ class WorldState:
 
 @dataclass(frozen=True, slots=True)
 class Scenario:
-    """A NAMO problem instance (paper Sec. III)."""
+    """A NAMO problem instance (paper Sec. III).
+
+    Parameters
+    ----------
+    name : str
+        The scenario's name; plan, push and trace files refer to it.
+    room : tuple of float
+        The room ``R`` as ``(xmin, ymin, xmax, ymax)`` (cm).
+    obstacles : tuple of Obstacle
+        The objects ``O_1 … O_{n-1}`` at their initial poses.
+    start : Pose
+        The robot's start pose.
+    goal : Pose
+        The robot's goal pose.
+    robot : RobotSpec
+        The robot body (4.5 × 2.25 cm by default).
+    path : PathSpec
+        The straight path ``O_n`` (17.5 × 1.5 cm by default).
+    pusher : PusherSpec
+        The pusher ``O_g`` (1 × 4 cm by default).
+
+    Examples
+    --------
+    >>> scene = Scenario("tiny", (0.0, 0.0, 10.0, 5.0),
+    ...                  (Obstacle("o1", ((4.0, 2.0), (6.0, 2.0), (6.0, 4.0), (4.0, 4.0))),),
+    ...                  Pose(1.0, 2.5), Pose(9.0, 2.5))
+    >>> scene.names, scene.room_area, scene.clutter
+    (('o1',), 50.0, 0.08)
+    >>> scene.initial_state().poses
+    (Pose(x=5.0, y=3.0, theta=0.0),)
+    """
 
     name: str
     room: Room
@@ -156,26 +326,80 @@ class Scenario:
 
     @property
     def names(self) -> tuple[str, ...]:
+        """The object names, in the scenario's order."""
         return tuple(o.name for o in self.obstacles)
 
     def index(self, name: str) -> int:
+        """Where the object named ``name`` is in :attr:`obstacles` (and in a state's poses).
+
+        Parameters
+        ----------
+        name
+            An object name, e.g. ``"o13"``.
+
+        Returns
+        -------
+        int
+            Its index.
+
+        Raises
+        ------
+        KeyError
+            If the scenario has no object of that name.
+        """
         for i, o in enumerate(self.obstacles):
             if o.name == name:
                 return i
         raise KeyError(name)
 
     def obstacle(self, name: str) -> Obstacle:
+        """The object named ``name``.
+
+        Parameters
+        ----------
+        name
+            An object name, e.g. ``"o13"``.
+
+        Returns
+        -------
+        Obstacle
+            The object, with its initial vertices.
+
+        Raises
+        ------
+        KeyError
+            If the scenario has no object of that name.
+        """
         return self.obstacles[self.index(name)]
 
     def initial_state(self) -> WorldState:
+        """The state ``q_init``: every object at its centroid, rotation 0.
+
+        Returns
+        -------
+        WorldState
+            The initial poses, in object order.
+        """
         return WorldState(tuple(Pose(*o.centroid, 0.0) for o in self.obstacles))
 
     def polygons(self, state: WorldState) -> list[tuple[Point, ...]]:
-        """World vertices of every object at ``state``."""
+        """World vertices of every object at ``state``.
+
+        Parameters
+        ----------
+        state
+            A state of this scenario.
+
+        Returns
+        -------
+        list of tuple of (float, float)
+            One polygon per object, in object order (cm).
+        """
         return [o.placed(p) for o, p in zip(self.obstacles, state.poses, strict=True)]
 
     @property
     def room_area(self) -> float:
+        """The room's area (cm²)."""
         x0, y0, x1, y1 = self.room
         return (x1 - x0) * (y1 - y0)
 
@@ -191,6 +415,15 @@ class Push:
 
     The distance ``d`` is not chosen: the simulation finds it from the termination rules
     (paper Sec. IV-B), up to ``max_distance`` (rule 3, ours).
+
+    Parameters
+    ----------
+    object : str
+        The name of the pushed object ``O_j``.
+    angle : float
+        The push direction φ (rad).
+    max_distance : float or None
+        The distance cap (cm) of termination rule (3); None: the simulation's default.
     """
 
     object: str
@@ -203,7 +436,18 @@ PushStatus = Literal["cleared", "blocked", "infeasible", "capped"]
 
 @dataclass(frozen=True, slots=True)
 class Frame:
-    """One animation frame of a push: the pusher's pose and the poses of moving objects."""
+    """One animation frame of a push: the pusher's pose and the poses of moving objects.
+
+    Parameters
+    ----------
+    t : float
+        Time since the push started (s).
+    pusher : Pose or None
+        The pusher's pose, or None once it has been withdrawn (the settling phase).
+    poses : tuple of (str, Pose)
+        ``(name, pose)`` of every object the push has touched so far; the others keep
+        their poses from before the push.
+    """
 
     t: float
     pusher: Pose | None
@@ -214,11 +458,25 @@ class Frame:
 class PushOutcome:
     """What a simulated push did (design §2.1).
 
-    ``status``: ``cleared`` (rule 2: the object left the region to clear), ``blocked``
-    (rule 1: an object hit a wall or an unpushable object), ``infeasible`` (the pusher could
-    not be placed), ``capped`` (rule 3: the distance cap). ``blocking`` is the first movable
-    object the pushed one touched, ``"wall"`` when a wall or fixed object stopped it before
-    it touched any, or ``None``.
+    Parameters
+    ----------
+    push : Push
+        The push that was simulated.
+    status : str
+        ``cleared`` (rule 2: the object left the region to clear), ``blocked`` (rule 1: an
+        object hit a wall or an unpushable object), ``infeasible`` (the pusher could not be
+        placed), ``capped`` (rule 3: the distance cap). Paper Sec. IV-B.
+    distance : float
+        How far the pusher travelled (cm): the paper's ``d``.
+    state : WorldState
+        The settled state after the push (every body stationary).
+    blocking : str or None
+        The blocking object: the first movable object the pushed one touched, ``"wall"``
+        when a wall or fixed object stopped it before it touched any, or ``None``.
+    moved : tuple of str
+        Names of the objects that moved, the pushed one included.
+    frames : tuple of Frame
+        A few animation frames, in time order; empty for a push that never ran.
     """
 
     push: Push
@@ -234,6 +492,25 @@ class PushOutcome:
 
 
 def polygon_signed_area(pts: Sequence[Point]) -> float:
+    """The shoelace area of a polygon: positive counter-clockwise, negative clockwise.
+
+    Parameters
+    ----------
+    pts
+        The corners (cm), in order.
+
+    Returns
+    -------
+    float
+        The signed area (cm²).
+
+    Examples
+    --------
+    >>> polygon_signed_area([(0, 0), (2, 0), (2, 1), (0, 1)])
+    2.0
+    >>> polygon_signed_area([(0, 0), (0, 1), (2, 1), (2, 0)])
+    -2.0
+    """
     s = 0.0
     n = len(pts)
     for i in range(n):
@@ -244,6 +521,23 @@ def polygon_signed_area(pts: Sequence[Point]) -> float:
 
 
 def polygon_centroid(pts: Sequence[Point]) -> Point:
+    """The centroid of a simple polygon (its centre of mass at uniform density).
+
+    Parameters
+    ----------
+    pts
+        The corners (cm), in order, either orientation; the area must not be zero.
+
+    Returns
+    -------
+    tuple of (float, float)
+        ``(cx, cy)`` (cm).
+
+    Examples
+    --------
+    >>> polygon_centroid([(0, 0), (2, 0), (2, 1), (0, 1)])
+    (1.0, 0.5)
+    """
     a = polygon_signed_area(pts)
     cx = cy = 0.0
     n = len(pts)
@@ -257,18 +551,82 @@ def polygon_centroid(pts: Sequence[Point]) -> Point:
 
 
 def place_points(local: Iterable[Point], pose: Pose) -> tuple[Point, ...]:
+    """Points of a body frame in world coordinates: rotate by ``pose.theta``, then translate.
+
+    Parameters
+    ----------
+    local
+        Points in the body frame (cm).
+    pose
+        The body frame's pose in the world.
+
+    Returns
+    -------
+    tuple of (float, float)
+        The points in world coordinates (cm), in the same order.
+
+    Examples
+    --------
+    >>> place_points([(1.0, 0.0)], Pose(1.0, 1.0, math.pi / 2))
+    ((1.0, 2.0),)
+    """
     c, s = math.cos(pose.theta), math.sin(pose.theta)
     return tuple((pose.x + c * x - s * y, pose.y + s * x + c * y) for x, y in local)
 
 
 def rectangle(center: Pose, length: float, width: float) -> tuple[Point, ...]:
-    """Counter-clockwise corners of a ``length`` (along θ) × ``width`` rectangle."""
+    """Counter-clockwise corners of a ``length`` (along θ) × ``width`` rectangle.
+
+    The robot body, the straight path ``O_n`` and the pusher ``O_g`` are all such
+    rectangles.
+
+    Parameters
+    ----------
+    center
+        The rectangle's centre and heading.
+    length
+        Side along the heading (cm).
+    width
+        Side across the heading (cm).
+
+    Returns
+    -------
+    tuple of (float, float)
+        Four corners (cm), counter-clockwise, starting behind and to the right.
+
+    Examples
+    --------
+    >>> rectangle(Pose(0.0, 0.0, 0.0), 4.0, 2.0)
+    ((-2.0, -1.0), (2.0, -1.0), (2.0, 1.0), (-2.0, 1.0))
+    """
     hl, hw = length / 2.0, width / 2.0
     return place_points(((-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw)), center)
 
 
 def convexity_problem(pts: Sequence[Point]) -> str | None:
-    """Why ``pts`` is not a strictly convex simple polygon, or ``None`` if it is."""
+    """Why ``pts`` is not a strictly convex simple polygon, or ``None`` if it is.
+
+    Scenario files must hold convex objects (design §4.1); this says what is wrong with one
+    that is not, in words a scenario error can carry.
+
+    Parameters
+    ----------
+    pts
+        The corners, counter-clockwise or clockwise.
+
+    Returns
+    -------
+    str or None
+        The problem (too few vertices, coinciding or collinear vertices, not convex,
+        self-intersecting, zero area), or None for a valid convex polygon.
+
+    Examples
+    --------
+    >>> convexity_problem([(0, 0), (1, 0), (1, 1)]) is None
+    True
+    >>> convexity_problem([(0, 0), (2, 0), (1, 1), (2, 2), (0, 2)])
+    'polygon is not convex (it turns the other way at vertex 2)'
+    """
     n = len(pts)
     if n < 3:
         return f"a polygon needs at least 3 vertices, got {n}"
@@ -299,7 +657,27 @@ def convexity_problem(pts: Sequence[Point]) -> str | None:
 
 
 def polygons_overlap(a: Sequence[Point], b: Sequence[Point]) -> bool:
-    """True if two convex polygons overlap by more than a touch (separating-axis test)."""
+    """True if two convex polygons overlap by more than a touch (separating-axis test).
+
+    Parameters
+    ----------
+    a, b
+        The two convex polygons' corners (cm).
+
+    Returns
+    -------
+    bool
+        True when no edge normal of either polygon separates them; polygons that only
+        share an edge or a corner (within 1e-9 cm) do not overlap.
+
+    Examples
+    --------
+    >>> square = rectangle(Pose(0, 0), 2, 2)
+    >>> polygons_overlap(square, rectangle(Pose(1, 0), 2, 2))
+    True
+    >>> polygons_overlap(square, rectangle(Pose(2, 0), 2, 2))  # they share an edge
+    False
+    """
     for poly in (a, b):
         n = len(poly)
         for i in range(n):
@@ -388,7 +766,39 @@ def _join(fld: str, key: str) -> str:
 
 
 def parse_json_text(text: str, source: str, error: type[NamoError] = ScenarioError) -> Any:
-    """Parse JSON text, rejecting empty files, bad syntax, NaN and Infinity."""
+    """Parse JSON text, rejecting empty files, bad syntax, NaN and Infinity.
+
+    ``NaN`` and ``Infinity`` are parsed into floats here and rejected by the readers, which
+    know the field that holds them.
+
+    Parameters
+    ----------
+    text
+        The file's text.
+    source
+        The file name, for error messages.
+    error
+        The :class:`NamoError` subclass to raise.
+
+    Returns
+    -------
+    Any
+        The decoded JSON value.
+
+    Raises
+    ------
+    NamoError
+        An ``error`` naming ``source`` and the line and column of a syntax error.
+
+    Examples
+    --------
+    >>> parse_json_text('{"a": [1, 2]}', "x.json")
+    {'a': [1, 2]}
+    >>> parse_json_text('{"a": ', "x.json")
+    Traceback (most recent call last):
+    ...
+    namo_edu.model.ScenarioError: x.json: not valid JSON: Expecting value at line 1, column 7
+    """
     if not text.strip():
         raise error(source, "", "file is empty (expected a JSON object)")
 
@@ -406,6 +816,25 @@ def parse_json_text(text: str, source: str, error: type[NamoError] = ScenarioErr
 
 
 def read_text(path: str | os.PathLike[str], error: type[NamoError] = ScenarioError) -> str:
+    """Read a UTF-8 text file, turning every way it can fail into one clear error.
+
+    Parameters
+    ----------
+    path
+        The file to read.
+    error
+        The :class:`NamoError` subclass to raise.
+
+    Returns
+    -------
+    str
+        The file's text.
+
+    Raises
+    ------
+    NamoError
+        An ``error`` naming the file: no such file, a directory, unreadable, not UTF-8.
+    """
     source = str(path)
     try:
         raw = Path(path).read_bytes()
@@ -422,7 +851,41 @@ def read_text(path: str | os.PathLike[str], error: type[NamoError] = ScenarioErr
 
 
 def scenario_from_dict(data: Any, source: str = "<scenario>") -> Scenario:
-    """Validate a decoded ``namo-edu/scenario@1`` document and build the :class:`Scenario`."""
+    """Validate a decoded ``namo-edu/scenario@1`` document and build the :class:`Scenario`.
+
+    Every rule of design §4.1 is checked: no unknown or missing keys, finite numbers,
+    positive sizes, convex non-degenerate objects inside the room, unique names, no two
+    objects overlapping, start and goal inside the room.
+
+    Parameters
+    ----------
+    data
+        The decoded JSON document.
+    source
+        Where it came from, for error messages; without a ``name`` key the scenario is
+        named after this file's stem.
+
+    Returns
+    -------
+    Scenario
+        The scenario.
+
+    Raises
+    ------
+    ScenarioError
+        For the first invalid value, naming its field.
+
+    Examples
+    --------
+    >>> doc = {"format": "namo-edu/scenario@1", "room": [0, 0, 10, 5], "obstacles": [],
+    ...        "start": [1, 2.5, 0], "goal": [9, 2.5, 0]}
+    >>> scenario_from_dict(doc, "demo.json").name
+    'demo'
+    >>> scenario_from_dict({**doc, "room": [0, 0, 10]}, "demo.json")
+    Traceback (most recent call last):
+    ...
+    namo_edu.model.ScenarioError: demo.json: room: must have 4 numbers, got 3
+    """
     r = _Reader(source)
     top = r.obj(
         data, "", {"format", "room", "obstacles", "start", "goal"},
@@ -494,7 +957,27 @@ def scenario_from_dict(data: Any, source: str = "<scenario>") -> Scenario:
 
 
 def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
-    """The ``namo-edu/scenario@1`` document for ``scenario``."""
+    """The ``namo-edu/scenario@1`` document for ``scenario`` (design §4.1).
+
+    Parameters
+    ----------
+    scenario
+        The scenario to write.
+
+    Returns
+    -------
+    dict
+        Plain JSON-able data; :func:`scenario_from_dict` reads it back unchanged.
+
+    Examples
+    --------
+    >>> scene = Scenario("tiny", (0.0, 0.0, 10.0, 5.0), (), Pose(1.0, 2.5), Pose(9.0, 2.5))
+    >>> doc = scenario_to_dict(scene)
+    >>> doc["format"], doc["robot"]
+    ('namo-edu/scenario@1', {'length': 4.5, 'width': 2.25})
+    >>> scenario_from_dict(doc) == scene
+    True
+    """
     return {
         "format": SCENARIO_FORMAT,
         "units": "cm",
@@ -513,17 +996,63 @@ def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
 
 
 def load_scenario(path: str | os.PathLike[str]) -> Scenario:
-    """Read and validate a scenario file; raises :class:`ScenarioError` naming the field."""
+    """Read and validate a scenario file; raises :class:`ScenarioError` naming the field.
+
+    Parameters
+    ----------
+    path
+        A ``namo-edu/scenario@1`` JSON file.
+
+    Returns
+    -------
+    Scenario
+        The scenario.
+
+    Raises
+    ------
+    ScenarioError
+        If the file cannot be read, is not JSON, or holds an invalid value.
+    """
     source = str(path)
     return scenario_from_dict(parse_json_text(read_text(path), source), source)
 
 
 def save_scenario(scenario: Scenario, path: str | os.PathLike[str]) -> None:
+    """Write ``scenario`` as a ``namo-edu/scenario@1`` file, atomically.
+
+    Parameters
+    ----------
+    scenario
+        The scenario to write.
+    path
+        The file to write; no half-written file is left there on error.
+    """
     write_json_atomic(path, scenario_to_dict(scenario))
 
 
 def obstacles_to_list(scenario: Scenario, state: WorldState) -> list[dict[str, Any]]:
-    """``final_obstacles`` as in plan and push files: every object's world vertices."""
+    """``final_obstacles`` as in plan and push files: every object's world vertices.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    state
+        The state to write.
+
+    Returns
+    -------
+    list of dict
+        ``{"name": ..., "vertices": [[x, y], ...]}`` per object, in object order.
+
+    Examples
+    --------
+    >>> scene = Scenario("tiny", (0.0, 0.0, 10.0, 5.0),
+    ...                  (Obstacle("o1", ((4.0, 2.0), (6.0, 2.0), (6.0, 4.0), (4.0, 4.0))),),
+    ...                  Pose(1.0, 2.5), Pose(9.0, 2.5))
+    >>> obstacles_to_list(scene, scene.initial_state())
+    [{'name': 'o1', 'vertices': [[4.0, 2.0], [6.0, 2.0], [6.0, 4.0], [4.0, 4.0]]}]
+    """
     return [
         {"name": o.name, "vertices": [[x, y] for x, y in verts]}
         for o, verts in zip(scenario.obstacles, scenario.polygons(state), strict=True)
@@ -531,7 +1060,32 @@ def obstacles_to_list(scenario: Scenario, state: WorldState) -> list[dict[str, A
 
 
 def state_from_polygons(scenario: Scenario, polygons: Sequence[Sequence[Point]]) -> WorldState:
-    """The world state whose object polygons are ``polygons`` (rigid copies, in order)."""
+    """The world state whose object polygons are ``polygons`` (rigid copies, in order).
+
+    It reads the ``final_obstacles`` of a plan file back into a state: the inverse of
+    :meth:`Scenario.polygons`. Each pose is found from the polygon's centroid and the direction of its first
+    vertex; the polygons are not checked to be rigid copies (the validator does that).
+
+    Parameters
+    ----------
+    scenario
+        The scenario the polygons belong to.
+    polygons
+        One polygon per object, in object order, with the vertices in the scenario's order.
+
+    Returns
+    -------
+    WorldState
+        The poses, rotations in (−π, π].
+
+    Examples
+    --------
+    >>> scene = Scenario("tiny", (0.0, 0.0, 10.0, 5.0),
+    ...                  (Obstacle("o1", ((4.0, 2.0), (6.0, 2.0), (6.0, 4.0), (4.0, 4.0))),),
+    ...                  Pose(1.0, 2.5), Pose(9.0, 2.5))
+    >>> state_from_polygons(scene, [rectangle(Pose(7.0, 3.0, 0.0), 2.0, 2.0)]).poses
+    (Pose(x=7.0, y=3.0, theta=0.0),)
+    """
     poses = []
     for o, verts in zip(scenario.obstacles, polygons, strict=True):
         cx, cy = polygon_centroid(verts)
@@ -547,6 +1101,29 @@ def push_outcome_to_dict(scenario: Scenario, outcome: PushOutcome) -> dict[str, 
 
     ``status`` there is ``done`` (the distance was covered, or the object left the region),
     ``stopped`` (termination rule 1 ended it early) or ``infeasible``.
+
+    Parameters
+    ----------
+    scenario
+        The scenario the push ran in.
+    outcome
+        What the simulation returned.
+
+    Returns
+    -------
+    dict
+        Plain JSON-able data: format, scenario, object, angle, status, distance, blocking,
+        moved and ``final_obstacles``.
+
+    Examples
+    --------
+    >>> scene = Scenario("tiny", (0.0, 0.0, 10.0, 5.0),
+    ...                  (Obstacle("o1", ((4.0, 2.0), (6.0, 2.0), (6.0, 4.0), (4.0, 4.0))),),
+    ...                  Pose(1.0, 2.5), Pose(9.0, 2.5))
+    >>> out = PushOutcome(Push("o1", 0.0), "blocked", 1.5, scene.initial_state(), "wall", ("o1",))
+    >>> doc = push_outcome_to_dict(scene, out)
+    >>> doc["status"], doc["blocking"], doc["moved"]
+    ('stopped', 'wall', ['o1'])
     """
     status = {"cleared": "done", "capped": "done", "blocked": "stopped"}.get(
         outcome.status, outcome.status
@@ -570,6 +1147,27 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
 
     Whatever goes wrong while writing, no half-written file is left at ``path``. The file
     gets the usual permissions (``0o666`` less the umask).
+
+    Parameters
+    ----------
+    path
+        The file to write in the end.
+
+    Yields
+    ------
+    pathlib.Path
+        The temporary file to write to (it exists, empty). When the ``with`` block ends
+        normally it replaces ``path``; when it raises, it is deleted.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> with atomic_path(folder / "out.txt") as tmp:
+    ...     _ = tmp.write_text("done")
+    >>> (folder / "out.txt").read_text(), sorted(p.name for p in folder.iterdir())
+    ('done', ['out.txt'])
+    >>> import shutil; shutil.rmtree(folder)
     """
     target = Path(path)
     parent = target.parent if str(target.parent) else Path(".")
@@ -587,7 +1185,16 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
 
 
 def write_json_atomic(path: str | os.PathLike[str], data: Any) -> None:
-    """Write JSON to ``path`` through a temporary file, so no half-written file is left."""
+    """Write JSON to ``path`` through a temporary file, so no half-written file is left.
+
+    Parameters
+    ----------
+    path
+        The file to write.
+    data
+        JSON-able data; NaN and infinities are refused (``ValueError``), as every reader
+        here would refuse them.
+    """
     text = json.dumps(data, indent=1, allow_nan=False) + "\n"
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")

@@ -120,14 +120,24 @@ def node_label(node: TraceNode) -> str:
 
 @dataclass(frozen=True, slots=True)
 class QueueItem:
-    """One entry of the BFS queue: push ``object`` from the state after ``node``."""
+    """One entry of the BFS queue: push ``object`` from the state after ``node``.
+
+    Parameters
+    ----------
+    node : int
+        The node whose resulting state the task starts from.
+    object : str
+        The object to push.
+    level : int
+        The level of the pushes.
+    """
 
     node: int
     object: str
     level: int
 
     def label(self) -> str:
-        """``"o14 after n6 (L2)"``."""
+        """The chip text, e.g. ``"o14 after n6 (L2)"``."""
         return f"{self.object} after n{self.node} (L{self.level})"
 
 
@@ -445,7 +455,19 @@ def _chain_pushes(trace: SearchTrace, node_id: int) -> str:
 
 @dataclass(frozen=True, slots=True)
 class Marker:
-    """A timeline marker: the event index, its kind, a label and a symbol."""
+    """A timeline marker.
+
+    Parameters
+    ----------
+    step : int
+        The event index.
+    kind : str
+        The event kind (a key of :data:`MARKERS`).
+    label : str
+        What it marks, in words.
+    symbol : str
+        Its glyph.
+    """
 
     step: int
     kind: str

@@ -41,6 +41,7 @@ from shapely.geometry.base import BaseGeometry
 from .model import (
     AREA_EPS,
     Frame,
+    NamoError,
     Point,
     Pose,
     Push,
@@ -70,12 +71,51 @@ _IMPULSE_EPS = 1e-9  # a contact that transmits more than this (g·cm/s) is a co
 _REST_DIST = 0.01  # an object this close to a wall at the start of a push rests against it
 
 
+class PushError(NamoError):
+    """A push that cannot be simulated: an unknown object, a non-finite angle or distance."""
+
+
 @dataclass(frozen=True, slots=True)
 class PhysicsSettings:
     """Simulation parameters; the defaults are the tested ones.
 
     ``speed`` is the paper's constant pusher velocity ε (cm/s); ``max_distance`` the cap
     of termination rule (3); ``frame_every`` how many steps between animation frames.
+
+    Parameters
+    ----------
+    dt
+        Time step (s).
+    speed
+        The pusher's constant velocity ε (cm/s), paper Sec. III.
+    iterations
+        Solver iterations per step.
+    floor_friction
+        Coulomb friction coefficient μ between every object and the floor (design §1).
+    contact_friction
+        Friction coefficient of the contacts between objects, walls and the pusher.
+    gravity
+        g (cm/s²); the world is seen from above, so it only sets the floor friction force.
+    density
+        Mass per area (g/cm²), equal for all objects (paper Sec. V).
+    max_distance
+        The cap (cm) of termination rule (3) for pushes that give none.
+    settle_steps
+        At most this many steps after the push for every body to come to rest.
+    still_speed
+        Speeds (cm/s, rad/s) below which a body counts as stationary.
+    frame_every
+        Steps between two animation frames.
+    backoff_gap
+        Extra gap (cm) between the pusher and ``O_j`` after backing off.
+    collision_slop
+        Overlap (cm) pymunk allows between resting shapes.
+    collision_bias
+        pymunk's collision bias: the fraction of an overlap left after one second.
+    max_penetration
+        Settling goes on while a contact is deeper than this (cm).
+    moved_tolerance
+        An object counts as moved beyond this (cm, rad).
     """
 
     dt: float = 1.0 / 60.0
@@ -99,6 +139,19 @@ class PhysicsSettings:
 class World:
     """One live pymunk space for ``scenario``; :meth:`simulate_push` runs pushes in it.
 
+    Building the space is the slow part; a planner builds one world per run and passes
+    :meth:`simulate_push` to the search as its ``simulate_fn``. Any state can be
+    restored into it, and a push depends on its inputs only.
+
+    Parameters
+    ----------
+    scenario
+        The room, the objects (fixed ones become part of the static walls) and the pusher.
+    settings
+        Simulation parameters; :class:`PhysicsSettings` defaults if None.
+
+    Examples
+    --------
     >>> from namo_edu import scenarios
     >>> scene = scenarios.fig3_scene()
     >>> world = World(scene)
@@ -265,15 +318,26 @@ class World:
     # ------------------------------------------------------------------ state
 
     def state(self) -> WorldState:
-        """The poses now in the space."""
+        """The poses now in the space.
+
+        Returns
+        -------
+        WorldState
+            The object poses (the settled state of the last push, or the last restored).
+        """
         return WorldState(tuple(self._poses))
 
     def restore(self, state: WorldState) -> None:
         """Put ``state`` into the live space in place: poses set, velocities zeroed.
 
         Only the bodies whose pose differs are touched. The space is always canonical
-        between pushes (see :meth:`_clean_up`), so setting poses is all it takes for a push
+        between pushes (see ``_clean_up``), so setting poses is all it takes for a push
         to depend on its inputs only.
+
+        Parameters
+        ----------
+        state
+            A state of this world's scenario.
         """
         if state is self._base:
             return
@@ -370,6 +434,18 @@ class World:
 
         A state that satisfies the paper's condition 3 (objects are stationary) comes back
         unchanged up to the contact slop; the plan validator uses this.
+
+        Parameters
+        ----------
+        state
+            The state to start from.
+        steps
+            Time steps to simulate (60 steps of 1/60 s: one second by default).
+
+        Returns
+        -------
+        WorldState
+            The poses after ``steps`` steps.
         """
         self.restore(state)
         for _ in range(steps):
@@ -419,18 +495,46 @@ class World:
         ``region`` is the region to clear (the footprint, or for Level 2 the region the
         Level-1 object would sweep); without it, the push runs to the distance cap
         (``push.max_distance`` or the settings' ``max_distance``) or until rule (1).
+
+        The pusher is placed and backed off as the paper's Sec. V says (**infeasible** if
+        it then overlaps another object or leaves the room), driven along φ until
+        termination rule (1) (**blocked**), (2) (**cleared**) or (3) (**capped**), then
+        withdrawn while every body comes to rest. An object that does not overlap
+        ``region`` at all is ``cleared`` at once, with no simulation.
+
+        Parameters
+        ----------
+        state
+            The state to push from; it is restored into the space first.
+        push
+            The object, the direction φ (rad) and an optional distance cap (cm).
+        region
+            The region to clear, or None.
+
+        Returns
+        -------
+        PushOutcome
+            Status, distance travelled, settled state, blocking object, objects moved and
+            animation frames.
+
+        Raises
+        ------
+        PushError
+            If the push names no object of the scenario, or its angle or distance cap is
+            not finite (or the cap not positive). A fixed object is not an error: its push
+            is ``infeasible``.
         """
         s = self.settings
         sc = self.scenario
         try:
             j = sc.index(push.object)
         except KeyError:
-            raise ValueError(f"push: object: no object named {push.object!r} in {sc.name!r}") from None
+            raise PushError("push", "object", f"no object named {push.object!r} in {sc.name!r}") from None
         cap = s.max_distance if push.max_distance is None else push.max_distance
         if not (cap > 0 and math.isfinite(cap)):
-            raise ValueError(f"push: distance: must be positive and finite, got {cap!r}")
+            raise PushError("push", "distance", f"must be positive and finite, got {cap!r}")
         if not math.isfinite(push.angle):
-            raise ValueError(f"push: angle: must be finite, got {push.angle!r}")
+            raise PushError("push", "angle", f"must be finite, got {push.angle!r}")
         self.steps_taken = 0
         if not self._movable[j]:
             return PushOutcome(push, "infeasible", 0.0, state, None, ())
@@ -618,11 +722,37 @@ def _mean_radius(local: tuple[Point, ...], n: int = 60) -> float:
 def backoff_distance(
     vertices: Sequence[Point], com: Point, angle: float, depth: float, width: float
 ) -> float:
-    """How far the pusher, centred at ``com`` and oriented ``angle``, must move along
-    ``angle − π`` to stop overlapping the convex polygon (paper Sec. V).
+    """How far the pusher must back off along ``angle − π`` to clear the polygon (paper Sec. V).
+
+    The pusher ``O_g``, centred at ``com`` and oriented ``angle``, moves along
+    ``angle − π`` until it stops overlapping the convex polygon.
 
     Exact, by the separating-axis theorem: along each axis the overlap holds for an
     interval of back-off distances; the pusher is clear once one axis separates.
+
+    Parameters
+    ----------
+    vertices
+        The pushed object's convex polygon ``O_j`` (cm).
+    com
+        Its centre of mass (cm), where the pusher starts.
+    angle
+        The push direction φ (rad).
+    depth
+        The pusher's side along φ (cm).
+    width
+        The pusher's side across φ (cm).
+
+    Returns
+    -------
+    float
+        The back-off distance (cm), ≥ 0.
+
+    Examples
+    --------
+    >>> square = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+    >>> backoff_distance(square, (0.0, 0.0), 0.0, 1.0, 4.0)  # 1 cm to the edge + half the depth
+    1.5
     """
     ux, uy = math.cos(angle), math.sin(angle)
     cx, cy = com
@@ -651,7 +781,29 @@ def backoff_distance(
 
 
 def convex_pieces(region: BaseGeometry) -> list[list[Point]]:
-    """Split a region into convex polygons (itself if convex, else triangles)."""
+    """Split a region into convex polygons (itself if convex, else triangles).
+
+    pymunk shapes are convex; the region to clear becomes one sensor shape per piece.
+
+    Parameters
+    ----------
+    region
+        A shapely polygon or multipolygon (a footprint or a Level-2 sweep).
+
+    Returns
+    -------
+    list of list of (float, float)
+        The pieces' corners (cm); empty parts are dropped.
+
+    Examples
+    --------
+    >>> len(convex_pieces(shapely.box(0, 0, 2, 1)))
+    1
+    >>> ell = shapely.Polygon([(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)])
+    >>> pieces = convex_pieces(ell)  # not convex: triangles
+    >>> {len(p) for p in pieces}, sum(shapely.Polygon(p).area for p in pieces)
+    ({3}, 3.0)
+    """
     geoms = getattr(region, "geoms", [region])
     pieces: list[list[Point]] = []
     for g in geoms:

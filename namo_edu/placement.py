@@ -33,6 +33,17 @@ class Placement:
 
     ``overlap`` is the grid estimate of the overlap area (cm²); ``objects`` are the names
     of the objects it overlaps, computed exactly — these become the sub-goals.
+
+    Parameters
+    ----------
+    center
+        The path's centre (cm).
+    angle
+        The direction of its length (rad).
+    overlap
+        The overlap area with the objects (cm²), as the grid estimates it.
+    objects
+        The names of the objects the path rectangle overlaps (exact), in object order.
     """
 
     center: tuple[float, float]
@@ -41,6 +52,23 @@ class Placement:
     objects: tuple[str, ...]
 
     def footprint(self, path: PathSpec) -> shapely.Polygon:
+        """The footprint ``O_n`` at this placement.
+
+        Parameters
+        ----------
+        path
+            The straight path's size (``scenario.path``).
+
+        Returns
+        -------
+        shapely.Polygon
+            The path rectangle.
+
+        Examples
+        --------
+        >>> Placement((9.5, 4.0), 0.0, 0.0, ()).footprint(PathSpec()).bounds
+        (0.75, 3.25, 18.25, 4.75)
+        """
         return straight_path(self.center, self.angle, path)
 
 
@@ -51,6 +79,25 @@ class OverlapMaps:
     ``overlap[a, i, j]`` is the overlap area (cm²) of the path at angle ``angles[a]``
     centred on cell ``(i, j)`` (row ``i`` along y, column ``j`` along x); ``valid[a, i, j]``
     says whether that placement stays in the room and has its ends in the zones.
+
+    Parameters
+    ----------
+    occupancy
+        The occupancy grid (:func:`occupancy_grid`), rows along y.
+    angles
+        The candidate angles (rad).
+    masks
+        The path mask at each angle (:func:`path_mask`).
+    overlap
+        ``(angles, rows, columns)`` overlap areas (cm²).
+    valid
+        ``(angles, rows, columns)``: the placement stays in the room, its ends in the zones.
+    xs
+        The x of each column's cell centre (cm).
+    ys
+        The y of each row's cell centre (cm).
+    resolution
+        The cell size (cm).
     """
 
     occupancy: NDArray[np.float64]
@@ -63,7 +110,26 @@ class OverlapMaps:
     resolution: float
 
     def best(self) -> tuple[float, float, float, float]:
-        """(x, y, angle, overlap) of the valid placement with the least overlap."""
+        """(x, y, angle, overlap) of the valid placement with the least overlap.
+
+        Returns
+        -------
+        tuple of float
+            Centre (cm), angle (rad) and overlap area (cm²); the first such placement in
+            (angle, row, column) order when several tie.
+
+        Raises
+        ------
+        ValueError
+            If no placement is valid.
+
+        Examples
+        --------
+        >>> from namo_edu import scenarios
+        >>> maps = overlap_maps(scenarios.fig3_scene(), angles=np.array([0.0]))
+        >>> [round(v, 2) for v in maps.best()]  # along x every placement overlaps an object
+        [8.9, 2.1, 0.0, 1.2]
+        """
         if not self.valid.any():
             raise ValueError("no valid placement of the straight path in this room")
         masked = np.where(self.valid, self.overlap, np.inf)
@@ -72,7 +138,30 @@ class OverlapMaps:
 
 
 def occupancy_grid(scenario: Scenario, state: WorldState, resolution: float) -> NDArray[np.float64]:
-    """1 where a cell's centre lies inside an object, else 0; rows along y, columns along x."""
+    """1 where a cell's centre lies inside an object, else 0; rows along y, columns along x.
+
+    Parameters
+    ----------
+    scenario
+        The room and objects.
+    state
+        The object poses.
+    resolution
+        The cell size (cm); the grid covers the room, the last row and column possibly
+        reaching past it.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(rows, columns)`` of 0.0 and 1.0.
+
+    Examples
+    --------
+    >>> from namo_edu import scenarios
+    >>> scene = scenarios.fig3_scene()  # a 19 × 8 cm room
+    >>> occupancy_grid(scene, scene.initial_state(), 0.5).shape
+    (16, 38)
+    """
     x0, y0, x1, y1 = scenario.room
     xs = x0 + (np.arange(math.ceil((x1 - x0) / resolution)) + 0.5) * resolution
     ys = y0 + (np.arange(math.ceil((y1 - y0) / resolution)) + 0.5) * resolution
@@ -88,7 +177,27 @@ def occupancy_grid(scenario: Scenario, state: WorldState, resolution: float) -> 
 
 
 def path_mask(path: PathSpec, angle: float, resolution: float) -> NDArray[np.float64]:
-    """The path rectangle at ``angle`` rasterised on an odd-sized grid centred on it."""
+    """The path rectangle at ``angle`` rasterised on an odd-sized grid centred on it.
+
+    Parameters
+    ----------
+    path
+        The straight path's size.
+    angle
+        Its direction (rad).
+    resolution
+        The cell size (cm), the same as the occupancy grid's.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(rows, columns)``, both odd, of 0.0 and 1.0; the centre cell is the path's centre.
+
+    Examples
+    --------
+    >>> path_mask(PathSpec(), 0.0, 0.5).shape, path_mask(PathSpec(), math.pi / 2, 0.5).shape
+    ((5, 37), (37, 5))
+    """
     c, s = abs(math.cos(angle)), abs(math.sin(angle))
     hx = 0.5 * (path.length * c + path.width * s)
     hy = 0.5 * (path.length * s + path.width * c)
@@ -115,7 +224,32 @@ def _convolve(grid: NDArray[np.float64], mask: NDArray[np.float64]) -> NDArray[n
 
 
 def candidate_angles(path: PathSpec, room: Room, step: float = math.radians(2.0)) -> NDArray[np.float64]:
-    """Angles for which the path can join the start zone to the goal zone (|cos θ|·L fits)."""
+    """Angles for which the path can join the start zone to the goal zone (``|cos θ|·L`` fits).
+
+    The path of length L at angle θ spans ``|cos θ|·L`` in x: no more than the room's
+    width, and enough to reach from the first 2 cm of x to the last 2 cm (Sec. III).
+
+    Parameters
+    ----------
+    path
+        The straight path's size.
+    room
+        ``(xmin, ymin, xmax, ymax)`` (cm).
+    step
+        The spacing of the angles (rad); 2° by default.
+
+    Returns
+    -------
+    numpy.ndarray
+        Multiples of ``step``, symmetric about 0, in increasing order; empty if no angle
+        fits.
+
+    Examples
+    --------
+    >>> angles = candidate_angles(PathSpec(), (0.0, 0.0, 19.0, 38.0))
+    >>> len(angles), [round(math.degrees(a)) for a in angles[[0, -1]]]
+    (31, [-30, 30])
+    """
     x0, _, x1, _ = room
     span_max = (x1 - x0) / path.length
     span_min = (x1 - x0 - 2 * ZONE) / path.length
@@ -135,7 +269,31 @@ def overlap_maps(
     scenario: Scenario, state: WorldState | None = None, *, resolution: float = 0.2,
     angles: NDArray[np.float64] | None = None,
 ) -> OverlapMaps:
-    """Occupancy grid ⊛ path mask = overlap area of every placement (Sec. IV-A, Fig. 2)."""
+    """Occupancy grid ⊛ path mask = overlap area of every placement (Sec. IV-A, Fig. 2).
+
+    Parameters
+    ----------
+    scenario
+        The room, the objects and the straight path's size.
+    state
+        The object poses; the scenario's initial state if None.
+    resolution
+        The grid's cell size (cm).
+    angles
+        The angles to try (rad); :func:`candidate_angles` if None.
+
+    Returns
+    -------
+    OverlapMaps
+        The grid, masks, overlap maps and valid placements at every angle.
+
+    Examples
+    --------
+    >>> from namo_edu import scenarios
+    >>> maps = overlap_maps(scenarios.fig3_scene(), angles=np.array([0.0]))
+    >>> maps.overlap.shape, int(maps.valid.sum())
+    ((1, 40, 95), 224)
+    """
     state = state or scenario.initial_state()
     occ = occupancy_grid(scenario, state, resolution)
     x0, y0, x1, y1 = scenario.room
@@ -173,6 +331,36 @@ def sample_placements(
 
     A candidate drawn uniformly among the valid placements is accepted with probability
     ``1 − C/C_max``, C its overlap area and C_max the largest among valid placements.
+
+    Parameters
+    ----------
+    scenario
+        The room, objects and straight path.
+    state
+        The object poses; the placements' ``objects`` are computed at this state.
+    n
+        How many placements to draw (the paper's 20 samples per IDBFS depth).
+    rng
+        The random generator: same seed, same placements.
+    maps
+        Precomputed :func:`overlap_maps` of ``state``; computed if None.
+    max_draws
+        Give up after this many candidates drawn.
+
+    Returns
+    -------
+    list of Placement
+        Up to ``n`` distinct placements, in the order drawn; fewer if the valid placements
+        or the draws run out, none if no placement is valid.
+
+    Examples
+    --------
+    >>> from namo_edu import scenarios
+    >>> scene = scenarios.fig3_scene()
+    >>> maps = overlap_maps(scene, angles=np.array([0.0]))
+    >>> drawn = sample_placements(scene, scene.initial_state(), 3, np.random.default_rng(0), maps=maps)
+    >>> [p.objects for p in drawn]
+    [('o14',), ('o11', 'o13'), ('o14',)]
     """
     maps = maps or overlap_maps(scenario, state)
     idx = np.flatnonzero(maps.valid.ravel())

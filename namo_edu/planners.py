@@ -2,6 +2,10 @@
 
 * ``straight`` — the straight-line push planner: placement heuristic (Sec. IV-A) and
   Iterative-Deepening BFS push planning (Sec. IV-C) over the straight path ``O_n``.
+* ``rrt`` — the baseline: RRT-Connect with the full-size body, no pushes (Sec. V).
+* ``mincol`` — the minimal collision push planner: the shrinking RRT-Connect gives a path
+  (Sec. IV-A), the full-size body swept along it is the footprint, and IDBFS push
+  planning clears it (Sec. IV-C).
 
 Every planner returns a :class:`PlanResult`: success or a reason, the pushes, the cleared
 corridor or robot path, the final state, statistics and the search trace. A failed search
@@ -42,18 +46,34 @@ from .push_search import Budget, BudgetExhausted, PlannedPush, PushSearch, Searc
 from .rrt import CollisionFn, ShrinkAttempt, Tree, plan_path, shrink_scales, shrinking_rrt
 from .trace import SearchTrace
 
+#: The planners :func:`plan` knows (design §2.5).
 PLANNERS = ("rrt", "straight", "mincol")
 FOOTPRINT_STEP = 0.1  # the swept body is the union of the body at poses this close (cm) ...
 FOOTPRINT_ANGLE = math.radians(2.0)  # ... and this close in heading
 
 
 class PlanError(NamoError):
-    """Bad planner input: unknown planner, impossible options, a mismatched plan file."""
+    """Bad planner input: unknown planner, impossible options, a mismatched plan file.
+
+    Takes the arguments of :class:`~namo_edu.model.NamoError`.
+    """
 
 
 @dataclass(frozen=True, slots=True)
 class Corridor:
-    """The cleared straight path: centre, angle, length and width (cm, rad)."""
+    """The cleared straight path: centre, angle, length and width (cm, rad).
+
+    Parameters
+    ----------
+    center
+        The path's centre (cm).
+    angle
+        The direction of its length (rad), from the start end to the goal end.
+    length
+        Its length (cm).
+    width
+        Its width (cm).
+    """
 
     center: tuple[float, float]
     angle: float
@@ -63,7 +83,34 @@ class Corridor:
 
 @dataclass
 class PlanResult:
-    """What a planner returns; :func:`plan_to_dict` writes it as a ``namo-edu/plan@1`` file."""
+    """What a planner returns; :func:`plan_to_dict` writes it as a ``namo-edu/plan@1`` file.
+
+    Parameters
+    ----------
+    scenario
+        The scenario planned in.
+    planner
+        ``"rrt"``, ``"straight"`` or ``"mincol"``.
+    seed
+        The seed of the run.
+    success
+        True when a plan was found; a failed search is data, not an error.
+    reason
+        What happened, in a few words (why it failed, or what kind of plan it is).
+    pushes
+        The plan's pushes, in order.
+    final_state
+        The state after every push.
+    corridor
+        The cleared straight path (``straight``), else None.
+    robot_path
+        The robot's poses from start to goal (``rrt``, ``mincol``), or the corridor's two
+        ends (``straight``); empty on failure.
+    stats
+        Time (s), pushes simulated, search nodes, shrink steps, the reason and more.
+    trace
+        The search trace of the run.
+    """
 
     scenario: Scenario
     planner: str
@@ -82,9 +129,48 @@ def plan(
     scenario: Scenario, planner: str = "straight", seed: int = 0,
     settings: SearchSettings | None = None, **options: Any,
 ) -> PlanResult:
-    """Plan with one of :data:`PLANNERS` (same seed, same plan and trace)."""
+    """Plan with one of :data:`PLANNERS` (same seed, same plan and trace).
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    planner
+        ``"rrt"``, ``"straight"`` or ``"mincol"`` (design §2.5).
+    seed
+        Seeds every random choice of the run.
+    settings
+        Search settings; the paper's (:class:`~namo_edu.push_search.SearchSettings`
+        defaults) if None.
+    **options
+        Fields of :class:`~namo_edu.push_search.SearchSettings` that replace those of
+        ``settings``, e.g. ``max_level=1``.
+
+    Returns
+    -------
+    PlanResult
+        The plan, or ``success=False`` with a reason.
+
+    Raises
+    ------
+    PlanError
+        For an unknown planner.
+    SearchOptionError
+        For impossible settings.
+
+    Examples
+    --------
+    >>> from namo_edu import scenarios
+    >>> plan(scenarios.fig3_scene(), planner="astar")
+    Traceback (most recent call last):
+    ...
+    namo_edu.planners.PlanError: plan: planner: unknown planner 'astar' (known: rrt, straight, mincol)
+    """
     settings = settings or SearchSettings()
     if options:
+        unknown = sorted(set(options) - set(SearchSettings.__dataclass_fields__))
+        if unknown:
+            raise PlanError("plan", unknown[0], "is not a search setting (see SearchSettings)")
         settings = SearchSettings(**{**_settings_dict(settings), **options})
     settings.check()
     fn: Callable[[Scenario, int, SearchSettings], PlanResult] | None = {
@@ -122,6 +208,23 @@ def plan_straight(scenario: Scenario, seed: int, settings: SearchSettings) -> Pl
     fresh placements of the straight path drawn by the heuristic; for each, push planning
     with that depth limit clears its objects sub-goal by sub-goal. The first plan found
     is returned, so plans with fewer levels win.
+
+    At depth 0 only a placement that overlaps no object succeeds; a placement over a fixed
+    object is skipped. Sub-goals are cleared in order along the path.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    seed
+        Seeds the placements.
+    settings
+        Search settings (checked by :func:`plan`).
+
+    Returns
+    -------
+    PlanResult
+        With the cleared :class:`Corridor` and its two ends as ``robot_path`` on success.
     """
     rng, trace, budget, search, start = _push_planning(scenario, "straight", seed, settings)
     maps = overlap_maps(scenario, start)
@@ -232,7 +335,25 @@ def _tree_dict(tree: Tree, limit: int = 4000) -> dict[str, Any]:
 
 
 def plan_rrt(scenario: Scenario, seed: int, settings: SearchSettings) -> PlanResult:
-    """The collision-free baseline: RRT-Connect with the full-size body, no pushes (Sec. V)."""
+    """The collision-free baseline: RRT-Connect with the full-size body, no pushes (Sec. V).
+
+    It gets the whole time limit, and a path is accepted only if the body is free along it
+    at the validator's density (0.05 cm, 2°).
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    seed
+        Seeds RRT-Connect.
+    settings
+        Search settings: ``time_limit`` and the ``rrt_*`` fields are used.
+
+    Returns
+    -------
+    PlanResult
+        With the collision-free ``robot_path`` on success, no pushes.
+    """
     rng = np.random.default_rng(seed)
     trace = SearchTrace(scenario.name, "rrt", scene=scenario)
     start = scenario.initial_state()
@@ -263,7 +384,28 @@ def plan_rrt(scenario: Scenario, seed: int, settings: SearchSettings) -> PlanRes
 
 
 def densify(path: tuple[Pose, ...], step: float, angle_step: float) -> list[Pose]:
-    """Poses along a path at most ``step`` cm and ``angle_step`` rad apart (turns the short way)."""
+    """Poses along a path at most ``step`` cm and ``angle_step`` rad apart (turns the short way).
+
+    Parameters
+    ----------
+    path
+        The path's poses.
+    step
+        The largest distance (cm) between two poses.
+    angle_step
+        The largest heading change (rad) between two poses.
+
+    Returns
+    -------
+    list of Pose
+        The path's poses and evenly spaced ones between each pair; empty for an empty path.
+
+    Examples
+    --------
+    >>> poses = densify((Pose(0.0, 0.0, 0.0), Pose(1.0, 0.0, math.pi / 2)), 0.5, math.radians(30))
+    >>> [(round(p.x, 2), round(math.degrees(p.theta))) for p in poses]
+    [(0.0, 0), (0.33, 30), (0.67, 60), (1.0, 90)]
+    """
     out: list[Pose] = [path[0]] if path else []
     for a, b in zip(path, path[1:], strict=False):
         dth = math.atan2(math.sin(b.theta - a.theta), math.cos(b.theta - a.theta))
@@ -282,6 +424,26 @@ def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> Plan
     discrete poses is the footprint; push planning clears it, sub-goals in order along the
     path; the full-size robot path is then re-checked against the final state. The first
     plan found is returned.
+
+    Candidates of one depth are tried in order of how many objects their footprint
+    overlaps, then of the overlap area (the minimal collision path first). Objects under
+    the full-size body at the start or the goal are ignored by the shrinking RRT: they are
+    on every footprint.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    seed
+        Seeds the RRT-Connect runs.
+    settings
+        Search settings; ``shrink=False`` runs full-size RRT-Connect only.
+
+    Returns
+    -------
+    PlanResult
+        With the ``robot_path`` the shrunk body found and the pushes that clear its
+        full-size footprint on success; ``stats["shrink_steps"]`` counts the shrink steps.
     """
     rng, trace, budget, search, start = _push_planning(scenario, "mincol", seed, settings)
     # Objects under the full-size body at the start or the goal are part of the footprint
@@ -390,7 +552,30 @@ def _order_along(scenario: Scenario, state: WorldState, poses: list[Pose]) -> Ca
 
 
 def plan_to_dict(result: PlanResult) -> dict[str, Any]:
-    """The ``namo-edu/plan@1`` document (design §4.2)."""
+    """The ``namo-edu/plan@1`` document (design §4.2).
+
+    Parameters
+    ----------
+    result
+        A planner's result.
+
+    Returns
+    -------
+    dict
+        Plain JSON-able data: format, scenario, planner, seed, success, pushes,
+        ``robot_path``, ``corridor`` (straight-line plans only), ``final_obstacles`` and
+        ``stats`` (with the reason of a failure).
+
+    Examples
+    --------
+    >>> from namo_edu import scenarios
+    >>> scene = scenarios.fig3_scene()
+    >>> failed = PlanResult(scene, "rrt", 0, False, "no path within 10 iterations", (),
+    ...                     scene.initial_state())
+    >>> doc = plan_to_dict(failed)
+    >>> doc["success"], doc["stats"], len(doc["final_obstacles"])
+    (False, {'reason': 'no path within 10 iterations'}, 4)
+    """
     sc = result.scenario
     doc: dict[str, Any] = {
         "format": PLAN_FORMAT,
@@ -414,4 +599,13 @@ def plan_to_dict(result: PlanResult) -> dict[str, Any]:
 
 
 def save_plan(result: PlanResult, path: str | os.PathLike[str]) -> None:
+    """Write a plan file (``namo-edu/plan@1``), atomically.
+
+    Parameters
+    ----------
+    result
+        A planner's result.
+    path
+        The file to write; no half-written file is left there on error.
+    """
     write_json_atomic(path, plan_to_dict(result))

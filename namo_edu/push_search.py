@@ -44,7 +44,11 @@ SimulateFn = Callable[[WorldState, Push, BaseGeometry | None], PushOutcome]
 
 
 class SearchOptionError(NamoError):
-    """Impossible search options (negative L_max, zero directions, non-positive limits)."""
+    """Impossible search options (negative L_max, zero directions, non-positive limits).
+
+    Raised by :meth:`SearchSettings.check`; takes the arguments of
+    :class:`~namo_edu.model.NamoError`, the field being the setting's name.
+    """
 
 
 @dataclass(frozen=True, slots=True)
@@ -58,6 +62,38 @@ class SearchSettings:
     settings serve the ``rrt`` and ``mincol`` planners; ``shrink`` and ``idbfs`` switch the
     shrinking loop and the iterative deepening off ("break it" ablations): without IDBFS
     only the depth ``max_level`` is searched.
+
+    Parameters
+    ----------
+    max_level
+        L_max, the deepest level of push planning (paper: 3).
+    samples
+        Footprint samples (straight path placements or RRT paths) per IDBFS depth (paper: 20).
+    directions
+        Push directions, ``2π/directions`` apart (paper: 24, π/12 apart).
+    pushes_per_object
+        k, the pushes allowed per object; None: the number of objects initially on the
+        footprint (paper Sec. III).
+    time_limit
+        Seconds for one planner run.
+    max_pushes
+        Simulated pushes for one planner run.
+    push_distance
+        The distance cap of one push (cm), termination rule (3).
+    rrt_iterations
+        RRT-Connect iterations per attempt of the shrinking loop.
+    rrt_attempt_time
+        Seconds per RRT-Connect attempt: a safety net, as attempts end by iterations.
+    rrt_step
+        The longest RRT-Connect edge (in the SE(2) metric, cm).
+    rrt_resolution
+        RRT-Connect's edge-checking resolution (in the metric, cm).
+    shortcut
+        Shortcut attempts on each RRT-Connect path (0: none).
+    shrink
+        Run the shrinking loop (False: full-size RRT-Connect only, ablation ``no-shrink``).
+    idbfs
+        Deepen from depth 0 to L_max (False: search depth L_max only, ablation ``no-idbfs``).
     """
 
     max_level: int = 3
@@ -76,10 +112,42 @@ class SearchSettings:
     idbfs: bool = True
 
     def depths(self) -> range:
-        """The IDBFS depth limits to search, in order (Sec. IV-C)."""
+        """The IDBFS depth limits to search, in order (Sec. IV-C).
+
+        Returns
+        -------
+        range
+            0 … L_max, or only L_max when ``idbfs`` is off.
+
+        Examples
+        --------
+        >>> list(SearchSettings().depths()), list(SearchSettings(idbfs=False).depths())
+        ([0, 1, 2, 3], [3])
+        """
         return range(self.max_level + 1) if self.idbfs else range(self.max_level, self.max_level + 1)
 
     def check(self, source: str = "options") -> None:
+        """Refuse impossible settings, naming the first bad one.
+
+        Parameters
+        ----------
+        source
+            Who gave the settings, for the error message.
+
+        Raises
+        ------
+        SearchOptionError
+            For L_max < 0, fewer than 1 sample, direction, push per object, simulated push
+            or RRT iteration, negative shortcut attempts, or a time limit, push distance,
+            RRT attempt time, step or resolution that is not positive and finite.
+
+        Examples
+        --------
+        >>> SearchSettings(max_level=-1).check("cli")
+        Traceback (most recent call last):
+        ...
+        namo_edu.push_search.SearchOptionError: cli: max_level: must be ≥ 0, got -1
+        """
         if self.max_level < 0:
             raise SearchOptionError(source, "max_level", f"must be ≥ 0, got {self.max_level}")
         if self.samples < 1:
@@ -103,7 +171,20 @@ class SearchSettings:
 
 @dataclass(frozen=True, slots=True)
 class PlannedPush:
-    """A push of a plan: object, direction, the distance simulated, and its level."""
+    """A push of a plan: object, direction, the distance simulated, and its level.
+
+    Parameters
+    ----------
+    object
+        The pushed object's name.
+    angle
+        The push direction φ (rad).
+    distance
+        How far the pusher travelled in the simulation (cm).
+    level
+        The level of push planning that made it: 1 for a push of the sub-goal object,
+        2 for a push of its blocking object, and so on.
+    """
 
     object: str
     angle: float
@@ -112,11 +193,42 @@ class PlannedPush:
 
 
 class BudgetExhausted(Exception):
-    """The search ran out of time or pushes."""
+    """The search ran out of time or pushes.
+
+    Not an error: the planners catch it and return a failed plan whose reason is its
+    message.
+    """
 
 
 class Budget:
-    """Time and push limits shared by every search of one planner run."""
+    """Time and push limits shared by every search of one planner run.
+
+    The clock starts when the budget is made.
+
+    Parameters
+    ----------
+    time_limit
+        Seconds from now.
+    max_pushes
+        Pushes that may be simulated (cached pushes are free).
+
+    Attributes
+    ----------
+    pushes : int
+        Pushes simulated so far.
+    physics_time : float
+        Seconds spent in the simulation so far.
+
+    Examples
+    --------
+    >>> budget = Budget(10.0, 2)
+    >>> budget.spend_push(); budget.spend_push(); budget.pushes
+    2
+    >>> budget.spend_push()
+    Traceback (most recent call last):
+    ...
+    namo_edu.push_search.BudgetExhausted: push budget of 2 pushes used up
+    """
 
     def __init__(self, time_limit: float, max_pushes: int) -> None:
         self.start = time.perf_counter()
@@ -127,9 +239,23 @@ class Budget:
         self.physics_time = 0.0
 
     def elapsed(self) -> float:
+        """Seconds since the budget was made.
+
+        Returns
+        -------
+        float
+            Wall-clock seconds (``time.perf_counter``).
+        """
         return time.perf_counter() - self.start
 
     def spend_push(self) -> None:
+        """Count one simulated push, if the budget allows it.
+
+        Raises
+        ------
+        BudgetExhausted
+            If ``max_pushes`` pushes have been simulated, or the time limit has passed.
+        """
         if self.pushes >= self.max_pushes:
             raise BudgetExhausted(f"push budget of {self.max_pushes} pushes used up")
         if time.perf_counter() > self.deadline:
@@ -156,13 +282,38 @@ class _Task:
 
 @dataclass(frozen=True, slots=True)
 class SubgoalSolution:
+    """The plan that solved one sub-goal: its pushes and the state after them.
+
+    Parameters
+    ----------
+    pushes
+        The means-end chain of pushes, in the order they are made (blocking objects
+        first, the sub-goal object last).
+    state
+        The state after the last push.
+    """
+
     pushes: tuple[PlannedPush, ...]
     state: WorldState
 
 
 @dataclass(frozen=True, slots=True)
 class ClearResult:
-    """The outcome of clearing one footprint at one depth limit."""
+    """The outcome of clearing one footprint at one depth limit.
+
+    Parameters
+    ----------
+    success
+        True when no object overlaps the footprint any more.
+    reason
+        Why it failed (the sub-goal without a plan, or the objects left), or
+        ``"footprint cleared"``.
+    pushes
+        The pushes found, sub-goal after sub-goal (those of the solved sub-goals on
+        failure).
+    state
+        The state after those pushes.
+    """
 
     success: bool
     reason: str
@@ -175,6 +326,37 @@ class PushSearch:
 
     One instance serves every footprint and depth of a run: its push cache and its budget
     are shared.
+
+    Parameters
+    ----------
+    scenario
+        The scenario searched.
+    simulate_fn
+        ``simulate_fn(state, push, region) -> PushOutcome``, e.g.
+        :meth:`namo_edu.physics.World.simulate_push`; the search knows nothing else of the
+        physics.
+    settings
+        Push directions, push distance, k and the depth settings.
+    trace
+        The search trace every expansion is recorded in.
+    budget
+        The time and push budget of the whole run.
+
+    Examples
+    --------
+    Regions are interned, and overlaps with them computed, without any physics:
+
+    >>> from namo_edu import scenarios
+    >>> from namo_edu.geometry import straight_path
+    >>> scene = scenarios.fig3_scene()
+    >>> def no_physics(state, push, region):
+    ...     raise AssertionError("no push is simulated here")
+    >>> search = PushSearch(scene, no_physics, SearchSettings(), SearchTrace(), Budget(10.0, 100))
+    >>> fp = search.region(straight_path((9.5, 4.0), 0.0, scene.path))
+    >>> fp, search.overlap(scene.initial_state(), fp)  # the sub-goals
+    (0, ('o11', 'o13'))
+    >>> len(search.angles)  # 24 push directions, π/12 apart
+    24
     """
 
     def __init__(
@@ -198,7 +380,19 @@ class PushSearch:
     # ------------------------------------------------------------------ regions
 
     def region(self, geom: BaseGeometry) -> int:
-        """Intern a region (footprint or sweep): one id, one trace entry, per shape."""
+        """Intern a region (footprint or sweep): one id, one trace entry, per shape.
+
+        Parameters
+        ----------
+        geom
+            A footprint or a Level-2 sweep; it is prepared in place for fast tests.
+
+        Returns
+        -------
+        int
+            The region's id, the same for an equal shape; it is also its index in the
+            trace's ``regions``.
+        """
         key = shapely.to_wkb(geom)
         rid = self._region_keys.get(key)
         if rid is None:
@@ -212,7 +406,25 @@ class PushSearch:
 
     def overlap(self, state: WorldState, region: int, parent: WorldState | None = None,
                 moved: Sequence[str] = ()) -> tuple[str, ...]:
-        """Objects overlapping a region at a state (updated from the parent's where cheap)."""
+        """Objects overlapping a region at a state (updated from the parent's where cheap).
+
+        Parameters
+        ----------
+        state
+            The object poses.
+        region
+            A region id from :meth:`region`.
+        parent
+            A state this one was pushed from, if known: only the objects in ``moved``
+            are tested again.
+        moved
+            The objects that moved between ``parent`` and ``state``.
+
+        Returns
+        -------
+        tuple of str
+            The overlapping objects' names, in object order (cached per state and region).
+        """
         key = (state, region)
         cached = self._overlaps.get(key)
         if cached is not None:
@@ -277,6 +489,34 @@ class PushSearch:
 
         ``order`` ranks the sub-goals (e.g. by position along the path); the first plan for
         each sub-goal is kept. Raises :class:`BudgetExhausted` when the budget runs out.
+
+        Each sub-goal is solved by BFS over Level 1, Level 2, … up to ``depth_limit``
+        (Sec. IV-B); the next starts from the state the previous one's plan left. A
+        sub-goal succeeds when fewer objects overlap the footprint than before it.
+
+        Parameters
+        ----------
+        state
+            The state to start from.
+        footprint
+            The region to clear (a straight path, or a swept robot body).
+        depth_limit
+            The IDBFS depth limit: blocking objects are pushed at levels up to it (Level 1
+            is always searched; the planners do not call this at depth 0).
+        placement
+            The footprint sample's index, recorded in the trace.
+        order
+            Sub-goal ranking key (lower first); object order if None.
+
+        Returns
+        -------
+        ClearResult
+            Success, or the first sub-goal that had no plan; the pushes and final state.
+
+        Raises
+        ------
+        BudgetExhausted
+            When the time or push budget runs out.
         """
         fp = self.region(footprint)
         initial = self.overlap(state, fp)

@@ -32,11 +32,55 @@ Bounds = tuple[float, float, float, float]
 
 
 def wrap(a: NDArray[np.float64] | float) -> NDArray[np.float64]:
+    """Angles wrapped into [−π, π).
+
+    Parameters
+    ----------
+    a
+        An angle or an array of angles (rad).
+
+    Returns
+    -------
+    numpy.ndarray
+        The wrapped angles, same shape (0-d for a number).
+
+    Examples
+    --------
+    >>> float(wrap(3 * math.pi / 2)) == -math.pi / 2
+    True
+    """
     return np.asarray((np.asarray(a) + math.pi) % (2 * math.pi) - math.pi, dtype=np.float64)
 
 
 class Tree:
-    """An RRT: node poses in a numpy array grown in blocks, and parent indices."""
+    """An RRT: node poses in a numpy array grown in blocks, and parent indices.
+
+    Parameters
+    ----------
+    root
+        The root's pose ``(x, y, theta)``: the start or the goal.
+    capacity
+        Nodes allocated at first; the arrays double when full.
+
+    Attributes
+    ----------
+    q : numpy.ndarray
+        ``(capacity, 3)`` node poses; only the first ``n`` rows are nodes.
+    parent : numpy.ndarray
+        Each node's parent index (−1 for the root).
+    n : int
+        The number of nodes.
+
+    Examples
+    --------
+    >>> tree = Tree(np.array([0.0, 0.0, 0.0]))
+    >>> a = tree.add(np.array([1.0, 0.0, 0.0]), 0)
+    >>> b = tree.add(np.array([1.0, 1.0, 0.0]), a)
+    >>> tree.n, [p.tolist() for p in tree.branch(b)]
+    (3, [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]])
+    >>> tree.nearest(np.array([0.9, 0.1, 0.0]), 1.0), tree.edges().shape
+    (1, (2, 2, 3))
+    """
 
     def __init__(self, root: NDArray[np.float64], capacity: int = 256) -> None:
         self.q = np.empty((capacity, 3))
@@ -46,6 +90,20 @@ class Tree:
         self.n = 1
 
     def add(self, q: NDArray[np.float64], parent: int) -> int:
+        """Add a node.
+
+        Parameters
+        ----------
+        q
+            Its pose ``(x, y, theta)``.
+        parent
+            Its parent's index.
+
+        Returns
+        -------
+        int
+            The new node's index.
+        """
         if self.n == self.q.shape[0]:
             self.q = np.concatenate([self.q, np.empty_like(self.q)])
             self.parent = np.concatenate([self.parent, np.empty_like(self.parent)])
@@ -55,12 +113,37 @@ class Tree:
         return self.n - 1
 
     def nearest(self, q: NDArray[np.float64], w: float) -> int:
+        """The node nearest ``q`` in the weighted SE(2) metric √(dx² + dy² + (w·dθ)²).
+
+        Parameters
+        ----------
+        q
+            A pose ``(x, y, theta)``.
+        w
+            The metric's weight on the heading difference (cm/rad).
+
+        Returns
+        -------
+        int
+            The nearest node's index (the first, on a tie).
+        """
         d = self.q[: self.n] - q
         d[:, 2] = ((d[:, 2] + math.pi) % (2 * math.pi) - math.pi) * w
         return int(np.argmin(np.einsum("ij,ij->i", d, d)))
 
     def branch(self, i: int) -> list[NDArray[np.float64]]:
-        """Poses from the root to node ``i``."""
+        """Poses from the root to node ``i``.
+
+        Parameters
+        ----------
+        i
+            A node index.
+
+        Returns
+        -------
+        list of numpy.ndarray
+            The poses (copies), root first.
+        """
         out = []
         while i >= 0:
             out.append(self.q[i].copy())
@@ -68,14 +151,46 @@ class Tree:
         return out[::-1]
 
     def edges(self) -> NDArray[np.float64]:
-        """(n − 1, 2, 3): every edge as (parent pose, child pose)."""
+        """(n − 1, 2, 3): every edge as (parent pose, child pose).
+
+        Returns
+        -------
+        numpy.ndarray
+            One row per non-root node, in node order.
+        """
         idx = np.arange(1, self.n)
         return np.stack([self.q[self.parent[idx]], self.q[idx]], axis=1)
 
 
 @dataclass
 class RRTResult:
-    """One RRT-Connect run: success, path, both trees, and counts."""
+    """One RRT-Connect run: success, path, both trees, and counts.
+
+    Parameters
+    ----------
+    success
+        True when the trees met and the path was accepted.
+    reason
+        ``"path found"``, or why not (a pose in collision, the iteration or time budget).
+    path
+        From the start to the goal through the meeting point; empty on failure.
+    start_tree
+        The tree rooted at the start.
+    goal_tree
+        The tree rooted at the goal.
+    meet
+        The pose where the trees met, or None.
+    iterations
+        Iterations run.
+    collision_checks
+        Poses passed to ``collision_fn``.
+    time_s
+        Seconds taken.
+    events
+        In order: ``("extend", side)`` and ``("connect", side)`` for each step, side 0 for
+        the start tree and 1 for the goal tree; ``("rejected", iteration)`` when
+        ``path_fn`` refused a path; ``("met", iteration)`` when the trees met.
+    """
 
     success: bool
     reason: str
@@ -92,7 +207,31 @@ class RRTResult:
 def interpolate(
     a: NDArray[np.float64], b: NDArray[np.float64], w: float, resolution: float
 ) -> NDArray[np.float64]:
-    """Poses from a to b (both included) at most ``resolution`` apart in the metric."""
+    """Poses from a to b (both included) at most ``resolution`` apart in the metric.
+
+    The heading turns the short way round.
+
+    Parameters
+    ----------
+    a, b
+        Poses ``(x, y, theta)``.
+    w
+        The metric's weight on the heading difference (cm/rad).
+    resolution
+        The largest step in the metric.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(k, 3)`` poses, evenly spaced, headings in [−π, π).
+
+    Examples
+    --------
+    >>> interpolate(np.array([0.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]), 1.0, 0.25)[:, 0]
+    array([0.  , 0.25, 0.5 , 0.75, 1.  ])
+    >>> len(interpolate(np.array([0.0, 0.0, 3.0]), np.array([0.0, 0.0, -3.0]), 1.0, 0.1))
+    4
+    """
     d = b - a
     d[2] = _wrap1(float(d[2]))
     dist = math.sqrt(d[0] ** 2 + d[1] ** 2 + (w * d[2]) ** 2)
@@ -117,6 +256,10 @@ def plan_path(
 
     Parameters
     ----------
+    start
+        The start pose: the root of the start tree.
+    goal
+        The goal pose: the root of the goal tree.
     collision_fn
         ``poses (N, 3) -> (N,)`` booleans, True where the robot collides.
     bounds
@@ -135,6 +278,23 @@ def plan_path(
     path_fn
         A last check of a whole path (poses (N, 3) → acceptable), e.g. a denser collision
         check than the edges get; a path it rejects is dropped and the search goes on.
+    rng
+        The random generator of the samples (and shortcuts): same seed, same trees.
+
+    Returns
+    -------
+    RRTResult
+        Success or the reason for failure, the path, both trees and the counts.
+
+    Examples
+    --------
+    In an empty 10 × 2 cm room:
+
+    >>> free = lambda q: np.zeros(len(q), dtype=bool)
+    >>> res = plan_path(Pose(1.0, 1.0), Pose(9.0, 1.0), collision_fn=free, bounds=(0.0, 0.0, 10.0, 2.0),
+    ...                 rng=np.random.default_rng(0))
+    >>> res.success, res.path[0], res.path[-1]
+    (True, Pose(x=1.0, y=1.0, theta=0.0), Pose(x=9.0, y=1.0, theta=0.0))
     """
     t0 = time.perf_counter()
     qs = np.array([start.x, start.y, start.theta], dtype=float)
@@ -239,7 +399,17 @@ def _shortcut(
 
 @dataclass
 class ShrinkAttempt:
-    """One rung of the shrink ladder: the body's scale (sides) and its RRT-Connect run."""
+    """One rung of the shrink ladder: the body's scale (sides) and its RRT-Connect run.
+
+    Parameters
+    ----------
+    scale
+        The factor on both sides of the body (1: full size, 0: a point).
+    area_ratio
+        ``scale²``: the area as a fraction of the full-size body's.
+    result
+        The RRT-Connect run at that size.
+    """
 
     scale: float
     area_ratio: float
@@ -248,6 +418,22 @@ class ShrinkAttempt:
 
 @dataclass
 class ShrinkResult:
+    """The shrinking loop's outcome: the path of the first size that found one.
+
+    Parameters
+    ----------
+    success
+        True when some size found a path.
+    reason
+        At which share of the body's area the path was found, or why none was.
+    path
+        The path, from the start to the goal; empty on failure.
+    scale
+        The scale that found it (0.0 when none did; the rung reached when time ran out).
+    attempts
+        Every rung tried, in order.
+    """
+
     success: bool
     reason: str
     path: tuple[Pose, ...]
@@ -256,7 +442,28 @@ class ShrinkResult:
 
 
 def shrink_scales(min_area: float = 0.05, factor: float = 0.9) -> list[float]:
-    """Side scales of the shrink ladder: area 1, 0.9, 0.81, … down to ``min_area``, then 0."""
+    """Side scales of the shrink ladder: area 1, 0.9, 0.81, … down to ``min_area``, then 0.
+
+    Each shrink step is ``A_n = 0.9 A_{n−1}`` (paper Sec. IV-A): both sides ×√0.9. The
+    last rung, 0, is the point robot.
+
+    Parameters
+    ----------
+    min_area
+        The smallest area (fraction of the full-size body's) before the point robot.
+    factor
+        The area's factor per shrink step.
+
+    Returns
+    -------
+    list of float
+        Side scales, from 1 down, then 0.0.
+
+    Examples
+    --------
+    >>> [round(s * s, 3) for s in shrink_scales(min_area=0.7)]  # the areas
+    [1.0, 0.9, 0.81, 0.729, 0.0]
+    """
     scales, area = [], 1.0
     while area >= min_area - 1e-12:
         scales.append(math.sqrt(area))
@@ -275,6 +482,42 @@ def shrinking_rrt(
     ``collision_fn_for(scale)`` gives the collision check of the body scaled by ``scale``.
     Each attempt has its own budget; ``deadline`` (a ``time.perf_counter()`` value) ends the
     whole ladder.
+
+    Parameters
+    ----------
+    start, goal
+        The start and goal poses.
+    collision_fn_for
+        ``scale -> collision_fn`` for the body with both sides multiplied by ``scale``.
+    bounds
+        ``(xmin, ymin, xmax, ymax)`` for the samples.
+    rng
+        The random generator, shared by every attempt.
+    weight
+        The metric's weight on the heading (cm/rad).
+    scales
+        The ladder; :func:`shrink_scales` if None.
+    max_iterations, time_limit
+        The budget of each attempt.
+    deadline
+        A ``time.perf_counter()`` time at which the whole loop stops.
+    **kw
+        Passed on to :func:`plan_path` (``step``, ``resolution``, ``shortcut``).
+
+    Returns
+    -------
+    ShrinkResult
+        The path of the first size that found one, and every attempt.
+
+    Examples
+    --------
+    A body that collides everywhere at full size, and nowhere once shrunk:
+
+    >>> fn_for = lambda s: (lambda q: np.full(len(q), s > 0.95))
+    >>> res = shrinking_rrt(Pose(1.0, 1.0), Pose(9.0, 1.0), collision_fn_for=fn_for,
+    ...                     bounds=(0.0, 0.0, 10.0, 2.0), rng=np.random.default_rng(0), weight=1.0)
+    >>> res.reason, [a.result.reason for a in res.attempts]
+    ("path found at 90% of the body's area", ['the start pose is in collision', 'path found'])
     """
     attempts: list[ShrinkAttempt] = []
     for s in scales if scales is not None else shrink_scales():

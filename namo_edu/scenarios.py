@@ -22,7 +22,9 @@ import shapely
 from .geometry import CollisionChecker
 from .model import Obstacle, Pose, Room, Scenario, ScenarioError, polygons_overlap, rectangle
 
+#: The clutter levels of the paper's experiments (Sec. V, Table I), as fractions.
 PAPER_CLUTTER = (0.18, 0.37, 0.43, 0.49, 0.56)
+#: The paper's room (Sec. V), 19 cm along x (the travel axis) by 38 cm along y (design §1).
 PAPER_ROOM: Room = (0.0, 0.0, 19.0, 38.0)
 ZONE = 2.0  # start/goal zones: the first and last 2 cm of x (Sec. III)
 GAP = 0.02  # smallest gap between objects, and between objects and walls (cm)
@@ -31,7 +33,29 @@ Layout = Literal["grid", "scatter"]
 
 
 def square_side(clutter: float, n_objects: int = 20, room: Room = PAPER_ROOM) -> float:
-    """Side of each of ``n_objects`` equal squares covering ``clutter`` of the room."""
+    """Side of each of ``n_objects`` equal squares covering ``clutter`` of the room.
+
+    Design §1: side = √(c·A/20), A the room's area (paper Sec. V).
+
+    Parameters
+    ----------
+    clutter
+        Object area / room area, a fraction.
+    n_objects
+        How many squares share that area.
+    room
+        ``(xmin, ymin, xmax, ymax)`` (cm); the paper's 19 × 38 cm room by default.
+
+    Returns
+    -------
+    float
+        The side (cm).
+
+    Examples
+    --------
+    >>> [round(square_side(c), 2) for c in PAPER_CLUTTER]
+    [2.55, 3.65, 3.94, 4.21, 4.5]
+    """
     x0, y0, x1, y1 = room
     return math.sqrt(clutter * (x1 - x0) * (y1 - y0) / n_objects)
 
@@ -62,8 +86,26 @@ def paper_room(
         wall ("near evenly distributed", Sec. V). ``"scatter"``: the grid
         shaken at random (Monte-Carlo moves that keep every square inside the room and off
         the others), so no straight band stays free.
+    jitter
+        ``(x, y)`` fractions in [0, 1] of each grid cell's slack by which a square may be
+        offset at random inside its cell (see ``layout``); the default ``(0.5, 0.0)``.
     rotation
         Each square turns by a uniform angle in ``[-rotation, rotation]`` (rad).
+    name
+        The scenario's name; by default ``paper_room-<layout>-c<clutter %>-s<seed>``.
+
+    Returns
+    -------
+    Scenario
+        The room with squares ``o1`` … ``o20``, a start pose in the first 2 cm of x and a
+        goal pose in the last 2 cm (paper Sec. III): where one exists, a pose at which the
+        full-size body touches no object; else one whose centre is free (design §1).
+
+    Raises
+    ------
+    ScenarioError
+        For ``clutter`` outside (0, 0.6], an unknown ``layout``, ``jitter`` outside [0, 1],
+        ``rotation`` outside [0, π], or a room where no start or goal pose fits the body.
 
     Examples
     --------
@@ -218,6 +260,14 @@ def fig3_scene() -> Scenario:
     o12 on the floor and o14 under the ceiling make every path that misses o13 and o11
     run over an object that cannot be pushed off it (no room for the pusher behind it).
 
+    Returns
+    -------
+    Scenario
+        A 19 × 8 cm room with four movable squares; start and goal face up (+y), 1.5 cm
+        from the side walls.
+
+    Examples
+    --------
     >>> [o.name for o in fig3_scene().obstacles]
     ['o11', 'o12', 'o13', 'o14']
     """
@@ -239,6 +289,17 @@ def fig4_scene() -> Scenario:
     o13 off the path stops when o14 hits the ceiling (o14 blocks it). Pushing o14 aside
     first — Level 2 — frees the way. Two fixed shelves (they cannot be pushed) keep the
     straight path low, through o13.
+
+    Returns
+    -------
+    Scenario
+        A 19 × 8 cm room with the movable o13 and o14 and the fixed ``shelf1`` and
+        ``shelf2``.
+
+    Examples
+    --------
+    >>> [(o.name, o.movable) for o in fig4_scene().obstacles]
+    [('o13', True), ('o14', True), ('shelf1', False), ('shelf2', False)]
     """
     room: Room = (0.0, 0.0, 19.0, 8.0)
     obstacles = (
@@ -251,4 +312,5 @@ def fig4_scene() -> Scenario:
     return Scenario("fig4", room, obstacles, Pose(1.5, 2.25, up), Pose(17.5, 2.25, up))
 
 
+#: The teaching scenes by name (``namo-edu scenario --scene``).
 TEACHING_SCENES = {"fig3": fig3_scene, "fig4": fig4_scene}

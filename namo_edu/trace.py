@@ -57,6 +57,43 @@ class TraceNode:
     or ``root`` for the root of a sub-goal; ``result`` says what it meant for the search:
     ``solved`` (the sub-goal is solved), ``subgoal`` (the object left its region and the
     object above it in the means-end chain is retried), ``failed``, or ``""``.
+
+    Parameters
+    ----------
+    id : int
+        The node's index in :attr:`SearchTrace.nodes`.
+    parent : int or None
+        The node it hangs under (None for a sub-goal root).
+    level : int
+        Level 1, 2, … of the push (0 for a root), paper Sec. IV-B.
+    depth_limit : int
+        The IDBFS depth of the round (Sec. IV-C).
+    placement : int
+        The footprint sample (or candidate path) searched.
+    subgoal : str
+        The sub-goal object of this tree.
+    object, angle : str or None, float or None
+        The push: the object pushed and the direction (rad); None for a root.
+    region : int
+        Index in :attr:`SearchTrace.regions` of the region the object must leave.
+    goal : str
+        The object whose way this push clears (the sub-goal itself at Level 1).
+    status, result : str
+        See above.
+    distance : float
+        How far the push went (cm).
+    blocking : str or None
+        The blocking object (``"wall"`` for a wall or a fixed object), if any.
+    moved : tuple of str
+        The objects the push moved.
+    before, after : int
+        Indices in :attr:`SearchTrace.states` of the state before and after the push.
+    overlap_before, overlap_after : tuple of str
+        Objects on the footprint before and after.
+    cached : bool
+        True when the outcome came from the push cache.
+    frames : tuple of Frame
+        The animation frames of the push.
     """
 
     id: int
@@ -84,13 +121,22 @@ class TraceNode:
 
 @dataclass(frozen=True, slots=True)
 class TraceEvent:
-    """One step of a search, in order: ``kind`` and its plain-data fields."""
+    """One step of a search, in order: ``kind`` and its plain-data fields.
+
+    Parameters
+    ----------
+    kind : str
+        See :meth:`SearchTrace.emit`.
+    data : dict
+        Its fields (JSON-able).
+    """
 
     kind: str
     data: dict[str, Any] = field(default_factory=dict)
 
     @property
     def node(self) -> int | None:
+        """The node the event concerns (its ``node`` field), or None."""
         n = self.data.get("node")
         return int(n) if n is not None else None
 
@@ -101,6 +147,26 @@ class SearchTrace:
 
     ``scene`` is the scenario searched (saved inside the trace file, so a trace alone is
     enough to draw every step); ``scenario`` is its name.
+
+    Parameters
+    ----------
+    scenario : str
+        The scenario's name.
+    planner : str
+        ``rrt``, ``straight`` or ``mincol``.
+    states : list of WorldState
+        Every state, stored once.
+    regions : list
+        Regions (lists of polygons).
+    nodes : list of TraceNode
+        Every push tried, and the sub-goal roots.
+    events : list of TraceEvent
+        Every step, in order.
+    rrt : list of dict
+        Every RRT-Connect attempt: sample, depth, scale, area, success, reason,
+        iterations, both trees, where they met, the path.
+    scene : Scenario or None
+        The scenario itself.
     """
 
     scenario: str = ""

@@ -44,12 +44,26 @@ ANGLE_STEP = math.radians(2.0)
 
 
 class PlanFileError(NamoError):
-    """A plan file that cannot be read, or that belongs to another scenario."""
+    """A plan file that cannot be read, or that belongs to another scenario.
+
+    Also raised for a plan document of the wrong shape (a missing key, a value of the
+    wrong type). Takes the arguments of :class:`~namo_edu.model.NamoError`.
+    """
 
 
 @dataclass(frozen=True, slots=True)
 class Validation:
-    """``ok`` and, where not, one line per violated condition."""
+    """``ok`` and, where not, one line per violated condition.
+
+    Parameters
+    ----------
+    ok
+        True when every check passed.
+    problems
+        One line per violated condition.
+    checked
+        What was checked, one line each (the ``namo-edu validate`` report).
+    """
 
     ok: bool
     problems: tuple[str, ...]
@@ -74,13 +88,64 @@ def _points(v: Any, source: str, fld: str) -> list[Point]:
 
 
 def load_plan(path: str | os.PathLike[str], scenario: Scenario) -> dict[str, Any]:
-    """Read a plan file and check its shape and that it is for ``scenario``."""
+    """Read a plan file and check its shape and that it is for ``scenario``.
+
+    Parameters
+    ----------
+    path
+        A ``namo-edu/plan@1`` file.
+    scenario
+        The scenario it must be for.
+
+    Returns
+    -------
+    dict
+        The plan document, ready for :func:`validate_plan`.
+
+    Raises
+    ------
+    PlanFileError
+        If the file cannot be read or is not JSON, or as :func:`check_plan_document`.
+    """
     source = str(path)
     data = parse_json_text(read_text(path, PlanFileError), source, PlanFileError)
     return check_plan_document(data, scenario, source)
 
 
 def check_plan_document(data: Any, scenario: Scenario, source: str = "<plan>") -> dict[str, Any]:
+    """Check a decoded plan document's shape, and that it is for ``scenario``.
+
+    Only the shape: the keys, the types, finite numbers, pushes and final objects that
+    name objects of the scenario. Whether the plan is right is :func:`validate_plan`'s
+    question.
+
+    Parameters
+    ----------
+    data
+        The decoded JSON document.
+    scenario
+        The scenario it must be for (same name).
+    source
+        Where it came from, for error messages.
+
+    Returns
+    -------
+    dict
+        ``data``, unchanged.
+
+    Raises
+    ------
+    PlanFileError
+        For the first problem, naming its field.
+
+    Examples
+    --------
+    >>> from namo_edu import scenarios
+    >>> check_plan_document({"format": "namo-edu/plan@1"}, scenarios.fig3_scene(), "plan.json")
+    Traceback (most recent call last):
+    ...
+    namo_edu.validate.PlanFileError: plan.json: scenario: missing required key
+    """
     if not isinstance(data, dict):
         raise PlanFileError(source, "", "must be a JSON object")
     if data.get("format") != PLAN_FORMAT:
@@ -172,7 +237,44 @@ def _depth(a: list[Point], b: list[Point]) -> float:
 
 
 def validate_plan(scenario: Scenario, data: dict[str, Any], *, stationary: bool = True) -> Validation:
-    """Re-check a plan document against its scenario; see the module docstring."""
+    """Re-check a plan document against its scenario; see the module docstring.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    data
+        A plan document that passed :func:`check_plan_document`.
+    stationary
+        Also check the paper's condition 3 (objects are stationary) by simulating the
+        final state for 1 s with no pusher; only when every other object check passed.
+
+    Returns
+    -------
+    Validation
+        ``ok``, the problems found and what was checked. A plan that reports no success
+        is not valid.
+
+    Examples
+    --------
+    A straight-line "plan" whose corridor runs over two objects:
+
+    >>> from namo_edu import scenarios
+    >>> from namo_edu.model import obstacles_to_list
+    >>> scene = scenarios.fig3_scene()
+    >>> doc = {"format": "namo-edu/plan@1", "scenario": "fig3", "planner": "straight",
+    ...        "success": True, "pushes": [],
+    ...        "corridor": {"center": [9.5, 4.0], "angle": 0.0, "length": 17.5, "width": 1.5},
+    ...        "robot_path": [[0.75, 4.0, 0.0], [18.25, 4.0, 0.0]],
+    ...        "final_obstacles": obstacles_to_list(scene, scene.initial_state())}
+    >>> report = validate_plan(scene, check_plan_document(doc, scene), stationary=False)
+    >>> report.ok
+    False
+    >>> for line in report.problems:
+    ...     print(line)
+    corridor is not clear: o11 overlaps it (3.7500 cm²)
+    corridor is not clear: o13 overlaps it (3.7500 cm²)
+    """
     problems: list[str] = []
     checked: list[str] = []
     if not data["success"]:

@@ -32,7 +32,7 @@ import shapely
 
 from . import narration as nar
 from .geometry import overlapping, straight_path, swept_body
-from .model import AREA_EPS, Pose, Push, PushOutcome, Scenario, WorldState, rectangle
+from .model import AREA_EPS, NamoError, Pose, Push, PushOutcome, Scenario, WorldState, rectangle
 from .placement import OverlapMaps
 from .planners import FOOTPRINT_ANGLE, FOOTPRINT_STEP, densify
 from .trace import SearchTrace, TraceNode
@@ -54,7 +54,7 @@ OUTCOME_STYLE: dict[str, tuple[str, str]] = {
 }
 
 
-class TraceViewError(ValueError):
+class TraceViewError(NamoError):
     """A trace that cannot be drawn (no scene in it, a step out of range)."""
 
 
@@ -76,7 +76,8 @@ def scene_of(trace: SearchTrace) -> Scenario:
         If the trace carries no scene (a hand-built trace).
     """
     if trace.scene is None:
-        raise TraceViewError("trace: it holds no scene to draw (record it with namo_edu.planners.plan)")
+        raise TraceViewError("trace", "scene", "it holds no scene to draw (record it with "
+                             "namo_edu.planners.plan)")
     return trace.scene
 
 
@@ -167,7 +168,7 @@ def tree_layout(trace: SearchTrace, root: int) -> dict[int, tuple[float, float]]
     >>> from namo_edu.planners import plan
     >>> trace = plan(fig4_scene(), "straight", seed=0).trace
     >>> pos = tree_layout(trace, 47)
-    >>> pos[47][1], pos[53][1], pos[97][1], pos[98][1]  # root, o13 90°, o14 0°, retry o13 90°
+    >>> pos[47][1], pos[53][1], pos[69][1], pos[98][1]  # root, o13 90°, o14 0°, retry o13 90°
     (0.0, -1.0, -2.0, -3.0)
     """
     kids: dict[int, list[int]] = {}
@@ -187,7 +188,7 @@ def tree_layout(trace: SearchTrace, root: int) -> dict[int, tuple[float, float]]
         else:
             xs = [place(c, depth + 1) for c in ch]
             x = (xs[0] + xs[-1]) / 2
-        pos[i] = (x, -float(depth))
+        pos[i] = (x, float(-depth))
         return x
 
     place(root, 0)

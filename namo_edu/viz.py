@@ -476,6 +476,18 @@ def _draw_pusher(scenario: Scenario, pose: Pose, ax: Axes) -> Artist:
 def blocking_sentence(outcome: PushOutcome) -> str | None:
     """``"o14 blocked o13"`` (or ``"wall blocked o13"``) for a blocked push, else None.
 
+    Parameters
+    ----------
+    outcome
+        A simulated push.
+
+    Returns
+    -------
+    str or None
+        The sentence naming the blocking object, or None when nothing blocked the push.
+
+    Examples
+    --------
     >>> from namo_edu.model import Push, PushOutcome, WorldState
     >>> blocking_sentence(PushOutcome(Push("o13", 0.0), "blocked", 1.0, WorldState(()), "o14", ()))
     'o14 blocked o13'
@@ -525,6 +537,15 @@ def push_frames(scenario: Scenario, before: WorldState, outcome: PushOutcome) ->
     A frame lists only the objects that have moved so far; every other object keeps its
     pose in ``before``, and an object keeps its last known pose once seen.
 
+    Parameters
+    ----------
+    scenario
+        The scenario the push ran in.
+    before
+        The state the push started from.
+    outcome
+        The simulated push, with its frames.
+
     Returns
     -------
     list of WorldState
@@ -534,6 +555,18 @@ def push_frames(scenario: Scenario, before: WorldState, outcome: PushOutcome) ->
     ------
     ValueError
         If a frame names an object the scenario does not have.
+
+    Examples
+    --------
+    >>> from namo_edu import scenarios
+    >>> from namo_edu.model import Push
+    >>> scene = scenarios.fig3_scene()
+    >>> start = scene.initial_state()
+    >>> frame = Frame(0.5, Pose(4.0, 4.0), (("o13", Pose(6.5, 4.0)),))
+    >>> moved = start.replace({scene.index("o13"): Pose(6.5, 4.0)})
+    >>> outcome = PushOutcome(Push("o13", 0.0), "capped", 0.5, moved, None, ("o13",), (frame,))
+    >>> [q.poses[scene.index("o13")] for q in push_frames(scene, start, outcome)]
+    [Pose(x=6.5, y=4.0, theta=0.0)]
     """
     states: list[WorldState] = []
     state = before
@@ -560,6 +593,14 @@ def _distinct_frames(outcome: PushOutcome) -> list[int]:
 
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> None:
     """Write ``fig`` to ``path`` atomically; the format follows the suffix (PNG if none).
+
+    Parameters
+    ----------
+    fig
+        A matplotlib figure, e.g. from :func:`world_figure`.
+    path
+        The file to write (``.png``, ``.svg``, ``.pdf`` …); no half-written file is left
+        there on error.
 
     Raises
     ------

@@ -2,10 +2,17 @@
 
 from __future__ import annotations
 
+import importlib
+import inspect
+import pkgutil
+import re
 import shutil
 import subprocess
 import sys
+import types
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -35,3 +42,117 @@ def test_planning_layers_load_neither_matplotlib_nor_ipywidgets() -> None:
             "print(sorted(m for m in ('matplotlib', 'ipywidgets', 'IPython') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+# ---------------------------------------------------------------------------- docstrings
+
+#: Modules others are writing now: not checked yet.
+_DOCS_SKIP: tuple[str, ...] = ()
+#: Modules whose docstrings their owner has not brought to numpydoc shape yet. The test
+#: runs on them as a strict xfail, so it turns red (XPASS) the day they pass: remove them then.
+_DOCS_PENDING: tuple[str, ...] = ()
+_SECTION = re.compile(r"^(?P<name>[A-Z][A-Za-z ]*)\n(?P<rule>-+)$", re.MULTILINE)
+
+
+def _package_modules() -> list[str]:
+    """Every module of ``namo_edu`` (its ``__init__`` too), found without importing any."""
+    import namo_edu
+
+    names = ["namo_edu"]
+    todo = [(list(namo_edu.__path__), "namo_edu.")]
+    while todo:
+        path, prefix = todo.pop()
+        for info in pkgutil.iter_modules(path, prefix):
+            name = info.name
+            if name == "namo_edu.__main__" or any(name == s or name.startswith(s + ".") for s in _DOCS_SKIP):
+                continue  # __main__ runs the command line when imported
+            names.append(name)
+            if info.ispkg:
+                todo.append(([str(Path(path[0]) / name.rsplit(".", 1)[1])], name + "."))
+    return sorted(names)
+
+
+def _public_api(module: types.ModuleType) -> Iterator[tuple[str, Any, bool]]:
+    """Every public function, class and method defined in ``module`` (not imported into it).
+
+    Yields (qualified name, object, whether its parameters need a section).
+    """
+    for name, obj in sorted(vars(module).items()):
+        if name.startswith("_") or getattr(obj, "__module__", None) != module.__name__:
+            continue
+        if inspect.isfunction(obj):
+            yield name, obj, True
+        elif inspect.isclass(obj):
+            yield name, obj, "__init__" in vars(obj) or "__new__" in vars(obj)
+            for attr, member in sorted(vars(obj).items()):
+                if attr.startswith("_"):
+                    continue
+                if isinstance(member, staticmethod | classmethod):
+                    yield f"{name}.{attr}", member.__func__, True
+                elif inspect.isfunction(member):
+                    yield f"{name}.{attr}", member, True
+                elif isinstance(member, property):
+                    yield f"{name}.{attr}", member, False
+
+
+def _parameters(obj: Any) -> list[str]:
+    """Parameter names of a function or a class's constructor, less self, cls and private ones."""
+    target = obj
+    if inspect.isclass(obj):
+        target = vars(obj).get("__init__") or vars(obj).get("__new__")
+    try:
+        params = inspect.signature(target).parameters
+    except (TypeError, ValueError):
+        return []
+    return [p for p in params if p not in ("self", "cls") and not p.startswith("_")]  # NamedTuple: _cls
+
+
+def _docstring_problems(qualname: str, obj: Any, check_params: bool) -> list[str]:
+    doc = obj.__doc__  # its own: not inherited, and not the signature a dataclass makes up
+    if not doc and inspect.isfunction(obj) and inspect.getdoc(obj):
+        return []  # an override that inherits its base method's docstring (checked there)
+    if not doc or not doc.strip() or (inspect.isclass(obj) and doc.startswith(f"{obj.__name__}(")):
+        return [f"{qualname}: no docstring"]
+    doc = inspect.cleandoc(doc)
+    lines = doc.splitlines()
+    problems = []
+    if not lines[0].strip():
+        problems.append(f"{qualname}: the docstring does not start with a summary line")
+    elif len(lines) > 1 and lines[1].strip():
+        problems.append(f"{qualname}: the summary is more than one line (leave a blank line after it)")
+    sections = {m["name"]: m["rule"] for m in _SECTION.finditer(doc)}
+    for section, rule in sections.items():
+        if len(rule) != len(section):
+            problems.append(f"{qualname}: the underline of {section!r} is not as long as the title")
+    if check_params and _parameters(obj):
+        wanted = ("Parameters", "Attributes") if inspect.isclass(obj) else ("Parameters",)
+        if not any(w in sections for w in wanted):
+            problems.append(f"{qualname}: takes {', '.join(_parameters(obj))} but has no "
+                            f"{' or '.join(repr(w) for w in wanted)} section")
+    return problems
+
+
+_MODULES = _package_modules()
+
+
+@pytest.mark.parametrize(
+    "module_name",
+    [pytest.param(m, marks=pytest.mark.xfail(
+        strict=True, reason=f"{m}: docstrings not in numpydoc shape yet; once they are, remove it "
+        "from _DOCS_PENDING in tests/test_quality.py"))
+     if m in _DOCS_PENDING else m for m in _MODULES],
+)
+def test_public_api_has_numpydoc_docstrings(module_name: str) -> None:
+    """Every public function, class and method has a docstring with a one-line summary.
+
+    Whatever takes parameters has a ``Parameters`` section (a class: ``Parameters`` or
+    ``Attributes``), and every section's underline is as long as its title.
+    """
+    module = importlib.import_module(module_name)
+    problems = [p for q, obj, check in _public_api(module) for p in _docstring_problems(q, obj, check)]
+    assert not problems, f"{len(problems)} docstring problems in {module_name}:\n" + "\n".join(problems)
+
+
+def test_the_docstring_check_sees_every_module() -> None:
+    assert {"namo_edu", "namo_edu.model", "namo_edu.push_search", "namo_edu.cli"} <= set(_MODULES)
+    assert not any(m.startswith(_DOCS_SKIP) or m == "namo_edu.__main__" for m in _MODULES)

@@ -117,7 +117,13 @@ class Explorer:
         return int(self.slider.value)
 
     def goto(self, k: int) -> None:
-        """Jump to step ``k`` (clamped to the steps there are)."""
+        """Jump to step ``k`` (clamped to the steps there are); the slider does the same.
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+        """
         self.slider.value = max(0, min(self.n_steps - 1, int(k)))
 
     def step(self) -> None:
@@ -146,33 +152,106 @@ class Explorer:
                 self.slider, self.controls]
 
     def render(self, k: int, caption: bool = False) -> bytes:
-        """The PNG of step ``k`` (pure in ``k``); with ``caption``, the texts drawn in (exports)."""
+        """The PNG of step ``k`` (pure in ``k``); with ``caption``, the texts drawn in (exports).
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+        caption
+            Draw the header and the narration into the picture.
+
+        Returns
+        -------
+        bytes
+        """
         raise NotImplementedError
 
     def caption(self, k: int) -> str:
-        """Header and narration of step ``k`` in one line, for pictures that carry their text."""
+        """Header and narration of step ``k`` in one line, for pictures that carry their text.
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+
+        Returns
+        -------
+        str
+        """
         return f"{self.header_text(k)}: {self.narration_text(k)}"
 
     def header_text(self, k: int) -> str:
-        """The header of step ``k``."""
+        """The header of step ``k`` ("… · step 3/198", counted from 1).
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+
+        Returns
+        -------
+        str
+        """
         return f"step {k + 1}/{self.n_steps}"
 
     def narration_text(self, k: int) -> str:
-        """The narration (alt text) of step ``k``."""
+        """The narration (alt text) of step ``k``.
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+
+        Returns
+        -------
+        str
+        """
         raise NotImplementedError
 
     def queue_html(self, k: int) -> str:
-        """Extra HTML under the picture (the queue strip of the search explorer)."""
+        """Extra HTML under the picture (the queue strip of the search explorer).
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+
+        Returns
+        -------
+        str
+        """
         return ""
 
     def view_key(self, k: int) -> tuple[Any, ...]:
-        """What the picture of step ``k`` depends on (the cache key)."""
+        """What the picture of step ``k`` depends on (the cache key).
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+
+        Returns
+        -------
+        tuple
+        """
         return (k,)
 
     # ------------------------------------------------------------------ drawing
 
     def png(self, k: int) -> bytes:
-        """The picture of step ``k``, computed once and cached."""
+        """The picture of step ``k``, computed once and cached: stepping back shows the same bytes.
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+
+        Returns
+        -------
+        bytes
+            A PNG.
+        """
         key = self.view_key(k)
         png = self._cache.get(key)
         if png is None:

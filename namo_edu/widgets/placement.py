@@ -69,11 +69,33 @@ class PlacementExplorer(Explorer):
         self.refresh()
 
     def angle_index(self, angle: float) -> int:
-        """The candidate angle nearest ``angle`` (rad)."""
+        """The candidate angle nearest ``angle``.
+
+        Parameters
+        ----------
+        angle
+            Radians.
+
+        Returns
+        -------
+        int
+            Its step.
+        """
         return int(np.argmin(np.abs(self.maps.angles - angle)))
 
     def best(self, k: int) -> tuple[float, float, float] | None:
-        """(x, y, overlap cm²) of the least-overlap valid placement at angle ``k``."""
+        """(x, y, overlap cm²) of the least-overlap valid placement at angle ``k``.
+
+        Parameters
+        ----------
+        k
+            A step (an angle index).
+
+        Returns
+        -------
+        tuple or None
+            None when no placement is valid at that angle.
+        """
         valid = self.maps.valid[k]
         if not valid.any():
             return None

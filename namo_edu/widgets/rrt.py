@@ -50,11 +50,33 @@ class RRTExplorer(Explorer):
         self.refresh()
 
     def attempt(self, k: int | None = None) -> dict[str, object]:
-        """The RRT attempt shown at step ``k`` (the current one by default)."""
+        """The RRT attempt shown at step ``k`` (the current one by default).
+
+        Parameters
+        ----------
+        k
+            A step, or None for the current one.
+
+        Returns
+        -------
+        dict
+            An entry of ``trace.rrt``.
+        """
         return self.trace.rrt[self.steps_[self.cursor if k is None else k][0]]
 
     def subgoals(self, k: int | None = None) -> list[str]:
-        """At a hand-off step: the objects the full-size body overlaps, in order along the path."""
+        """The objects the full-size body swept along step ``k``'s path overlaps, in order.
+
+        Parameters
+        ----------
+        k
+            A step, or None for the current one.
+
+        Returns
+        -------
+        list of str
+            The push planner's sub-goals (empty when the attempt found no path).
+        """
         i = self.steps_[self.cursor if k is None else k][0]
         if i not in self._subgoals:
             path = [Pose(*p) for p in self.trace.rrt[i].get("path") or []]

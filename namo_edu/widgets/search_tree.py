@@ -146,11 +146,31 @@ class SearchTreeExplorer(Explorer):
     # ------------------------------------------------------------------ the step
 
     def event_index(self, k: int | None = None) -> int:
-        """The trace event shown at explorer step ``k`` (the current step by default)."""
+        """The trace event shown at explorer step ``k`` (the current step by default).
+
+        Parameters
+        ----------
+        k
+            An explorer step, or None for the current one.
+
+        Returns
+        -------
+        int
+        """
         return self.steps_[self.cursor if k is None else k]
 
     def info(self, k: int | None = None) -> nar.StepInfo:
-        """Everything said about step ``k``: header, narration, node, queue, blocking."""
+        """Everything said about step ``k``: header, narration, node, queue, blocking.
+
+        Parameters
+        ----------
+        k
+            An explorer step, or None for the current one.
+
+        Returns
+        -------
+        namo_edu.narration.StepInfo
+        """
         return nar.step_info(self.trace, self.event_index(k))
 
     @property
