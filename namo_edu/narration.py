@@ -114,7 +114,11 @@ def node_label(node: TraceNode) -> str:
     if node.status == "root":
         return f"n{node.id} · sub-goal {node.subgoal}"
     icon = OUTCOMES[outcome_of(node)][1]
-    tail = f" {node.blocking}" if node.blocking else ""
+    tail = ""
+    if node.blocking and node.status == "blocked":
+        tail = f" {node.blocking}"
+    elif node.blocking:
+        tail = f" (touched {node.blocking})"
     return f"n{node.id} · L{node.level} · {node.object} {deg(node.angle)} {icon}{tail}"
 
 
@@ -166,8 +170,8 @@ def queue_items(trace: SearchTrace, step: int) -> list[QueueItem]:
         elif ev.kind == "expand":
             n = int(ev.data["node"])
             queue = [q for q in queue if q.node != n]
-        elif ev.kind in ("subgoal", "placement", "subgoal_failed"):
-            queue.clear()
+        elif ev.kind in ("subgoal", "placement", "subgoal_failed", "solved", "plan"):
+            queue.clear()  # the search of this sub-goal is over: its waiting tasks are dropped
     return queue
 
 
@@ -197,6 +201,65 @@ def _context(trace: SearchTrace, step: int) -> dict[str, object]:
         elif ev.kind == "subgoal_failed":
             ctx.pop("level", None)
     return ctx
+
+
+#: Events that start something new: no search tree is current until a node appears.
+_FRESH = ("placement", "depth", "shrink")
+
+
+def current_node(trace: SearchTrace, step: int) -> TraceNode | None:
+    """The node of the search tree current at ``step``, or None between trees.
+
+    Like :meth:`~namo_edu.trace.SearchTrace.node_at`, but a new footprint sample, IDBFS
+    depth or shrink step ends the previous tree: until the next sub-goal starts, no tree is
+    current.
+
+    Parameters
+    ----------
+    trace
+        The trace.
+    step
+        An event index.
+
+    Returns
+    -------
+    TraceNode or None
+    """
+    for k in range(min(step, len(trace.events) - 1), -1, -1):
+        ev = trace.events[k]
+        if ev.node is not None:
+            return trace.nodes[ev.node]
+        if ev.kind in _FRESH or (ev.kind == "pruned" and "placement" in ev.data):
+            return None
+    return None
+
+
+def task_state(trace: SearchTrace, node: TraceNode) -> int:
+    """The state (index) the task queued under ``node`` starts from (Sec. IV-B, IV-C).
+
+    A sub-goal root's task and a retry (after a Level-k push moved its object out of the
+    way) start from the state after the node; a Level-(k+1) task queued under a blocked
+    push starts from the state *before* that push — Level 2 goes back to the state before
+    Level 1.
+
+    Parameters
+    ----------
+    trace
+        The trace.
+    node
+        The node the task hangs under.
+
+    Returns
+    -------
+    int
+        An index into ``trace.states``.
+    """
+    kids = [n for n in trace.nodes[node.id + 1:] if n.parent == node.id][:1]
+    if kids:
+        return kids[0].before
+    if node.status == "root" or node.result == "subgoal":
+        return node.after
+    return node.before
 
 
 @dataclass(frozen=True, slots=True)
@@ -271,7 +334,7 @@ def step_info(trace: SearchTrace, step: int) -> StepInfo:
     if ctx.get("level") is not None:
         parts.append(f"Level {ctx['level']}")
     parts.append(f"step {step + 1}/{len(trace.events)}")
-    node = trace.node_at(step)
+    node = current_node(trace, step)
     blocking = None
     if ev.kind == "blocker" and trace.nodes[int(ev.data["node"])].status == "blocked":
         blocking = str(ev.data["object"])
@@ -402,7 +465,9 @@ def narrate(trace: SearchTrace, step: int) -> str:
                 f"(objects on it: {_names(list(d['overlapping']))}).")
     if kind == "queued":
         if d.get("position") is not None:
-            return (f"Queued at the front: retry {d['object']} from the state after n{d['node']} "
+            pos = int(d["position"])
+            where = "at the front" if pos == 0 else f"at position {pos + 1}, behind the earlier retries"
+            return (f"Queued {where}: retry {d['object']} from the state after n{d['node']} "
                     f"(Level {d['level']}).")
         if int(d["level"]) == 1:
             return f"Queued: every push direction of {d['object']} (Level 1)."
@@ -494,6 +559,8 @@ def timeline(trace: SearchTrace) -> list[Marker]:
             continue
         if ev.kind == "level" and int(ev.data["level"]) < 2:
             continue
+        if ev.kind == "blocker" and trace.nodes[int(ev.data["node"])].status != "blocked":
+            continue  # a touch on the way: the push went on
         if ev.kind == "plan" and not ev.data.get("success"):
             continue
         label, symbol = MARKERS[ev.kind]
@@ -511,6 +578,7 @@ __all__ = [
     "Marker",
     "QueueItem",
     "StepInfo",
+    "current_node",
     "deg",
     "means_end_chain",
     "narrate",
@@ -518,5 +586,6 @@ __all__ = [
     "outcome_of",
     "queue_items",
     "step_info",
+    "task_state",
     "timeline",
 ]

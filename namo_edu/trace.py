@@ -307,8 +307,8 @@ class SearchTrace:
                 queue.insert(len(queue) if pos is None else int(pos), int(ev.data["node"]))
             elif ev.kind == "expand" and int(ev.data["node"]) in queue:
                 queue.remove(int(ev.data["node"]))
-            elif ev.kind in ("subgoal", "placement"):
-                queue.clear()
+            elif ev.kind in ("subgoal", "placement", "subgoal_failed", "solved", "plan"):
+                queue.clear()  # the sub-goal's search is over: its waiting tasks are dropped
         return queue
 
     def children(self, node_id: int) -> list[TraceNode]:

@@ -260,7 +260,7 @@ def draw_search_tree(
     from matplotlib.collections import LineCollection
 
     ax.set_axis_off()
-    node = trace.nodes[current] if current is not None else trace.node_at(step)
+    node = trace.nodes[current] if current is not None else nar.current_node(trace, step)
     if node is None:
         ax.text(0.5, 0.5, "no search yet:\nfootprint samples are drawn first", ha="center",
                 va="center", transform=ax.transAxes, fontsize=9)
@@ -316,6 +316,41 @@ def draw_search_tree(
     return artists
 
 
+def step_state(trace: SearchTrace, step: int, node: int | None = None) -> tuple[int, TraceNode | None, bool]:
+    """What the world view shows at ``step``: a state, the node, and whether a push is drawn.
+
+    At a push (and its blocking object, and a task queued because of it) the push is drawn
+    from the state before it; at an expansion, the state its task starts from
+    (:func:`namo_edu.narration.task_state`: for Level 2, the state before Level 1); between
+    trees, the initial state.
+
+    Parameters
+    ----------
+    trace
+        The trace.
+    step
+        The cursor.
+    node
+        A node picked on the tree instead: its push is drawn.
+
+    Returns
+    -------
+    tuple
+        ``(state index, node or None, pushing)``; when ``pushing``, the state is the one
+        the push started from.
+    """
+    ev = trace.events[step]
+    n = trace.nodes[node] if node is not None else nar.current_node(trace, step)
+    if n is None:
+        return 0, None, False
+    if n.status != "root" and (node is not None or ev.kind in ("push", "blocker", "solved")
+                               or (ev.kind == "queued" and ev.node == n.id)):
+        return n.before, n, True
+    if node is None and ev.kind in ("expand", "level", "pruned", "queued"):
+        return nar.task_state(trace, n), n, False
+    return n.after, n, False
+
+
 def draw_step_world(trace: SearchTrace, step: int, *, ax: Axes, node: int | None = None) -> list[Any]:
     """Draw the world at ``step``: the state, the footprint shaded, the push if there is one.
 
@@ -354,16 +389,14 @@ def draw_step_world(trace: SearchTrace, step: int, *, ax: Axes, node: int | None
         artists += draw_world(scene, trace.states[0], ax=ax)
         artists += _draw_rrt_attempt(scene, att, ax)
         return artists
-    n = trace.nodes[node] if node is not None else trace.node_at(step)
+    state, n, pushing = step_state(trace, step, node)
     if n is None:
-        return draw_world(scene, trace.states[0], ax=ax)
+        return draw_world(scene, trace.states[state], ax=ax)
     root = _root_of(trace, n)
-    pushing = n.status != "root" and (node is not None or ev.kind in ("push", "blocker")
-                                      or (ev.kind == "queued" and ev.node == n.id))
     if pushing:
         artists += draw_push(scene, trace.states[n.before], node_outcome(trace, n), ax=ax)
     else:
-        artists += draw_world(scene, trace.states[n.after], ax=ax)
+        artists += draw_world(scene, trace.states[state], ax=ax)
     artists += draw_footprint(_polygons(trace.regions[root.region]), ax=ax)
     if n.region != root.region:  # a Level-k region: where the blocked object would go
         from matplotlib.patches import Polygon as Patch
@@ -786,6 +819,7 @@ __all__ = [
     "rrt_figure",
     "scene_of",
     "shrink_step",
+    "step_state",
     "search_figure",
     "tree_layout",
 ]

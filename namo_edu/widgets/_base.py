@@ -312,11 +312,12 @@ class Explorer:
         list of Path
             The PNG files, ``step_0001.png`` … (1-based, as the header counts).
         """
+        ks = self._steps(steps)
         out = Path(folder)
         out.mkdir(parents=True, exist_ok=True)
         paths = []
         lines = []
-        for k in self._steps(steps):
+        for k in ks:
             p = out / f"step_{k + 1:04d}.png"
             with atomic_path(p) as tmp:
                 tmp.write_bytes(self.render(k, caption=True))

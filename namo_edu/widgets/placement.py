@@ -108,8 +108,7 @@ class PlacementExplorer(Explorer):
                                            caption=self.caption(k) if caption else ""))
 
     def header_text(self, k: int) -> str:
-        return (f"angle {nar.deg(float(self.maps.angles[k]))} · "
-                f"angle {k + 1}/{self.n_steps}")
+        return f"angle {nar.deg(float(self.maps.angles[k]))} · step {k + 1}/{self.n_steps}"
 
     def narration_text(self, k: int) -> str:
         a = nar.deg(float(self.maps.angles[k]))

@@ -27,7 +27,7 @@ class RRTExplorer(Explorer):
     >>> from namo_edu.scenarios import fig3_scene
     >>> from namo_edu.planners import plan
     >>> ex = RRTExplorer(plan(fig3_scene(), "mincol", seed=0, samples=1, max_level=1).trace)
-    >>> ex.header.value.startswith("sample 0 · shrink step 0 · scale 1.00")
+    >>> ex.header.value.startswith("IDBFS depth 0 · sample 0 · shrink step 0 · scale 1.00")
     True
     """
 
@@ -93,7 +93,7 @@ class RRTExplorer(Explorer):
         i, handoff = self.steps_[k]
         att = self.trace.rrt[i]
         kind = "hand-off" if handoff else f"shrink step {self._rung[i]} · scale {float(att['scale']):.2f}"
-        return f"sample {att['sample']} · {kind} · step {k + 1}/{self.n_steps}"
+        return f"IDBFS depth {att['depth']} · sample {att['sample']} · {kind} · step {k + 1}/{self.n_steps}"
 
     def narration_text(self, k: int) -> str:
         i, handoff = self.steps_[k]

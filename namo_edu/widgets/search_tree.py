@@ -38,6 +38,16 @@ def _searched(trace: SearchTrace, k: int) -> bool:
     return False
 
 
+def _outcome_words(status: str, blocking: str | None) -> str:
+    """``"blocked by o14"``, ``"cleared (touched o12 on the way)"``, ``"infeasible"``, …"""
+    who = "a wall or a fixed object" if blocking == "wall" else blocking
+    if status == "blocked":
+        return f"blocked by {who}"
+    if blocking:
+        return f"{status} (touched {who} on the way)"
+    return status
+
+
 class SearchTreeExplorer(Explorer):
     """Replay a push-search trace step by step; never re-runs the search.
 
@@ -178,7 +188,7 @@ class SearchTreeExplorer(Explorer):
         """The node shown: the selected one, or the one the current step concerns."""
         if self.selected is not None:
             return self.trace.nodes[self.selected]
-        return self.trace.node_at(self.event_index())
+        return nar.current_node(self.trace, self.event_index())
 
     def view_key(self, k: int) -> tuple[Any, ...]:
         return (k, self.selected)
@@ -213,13 +223,18 @@ class SearchTreeExplorer(Explorer):
         self._update_question()
 
     def goto(self, k: int) -> None:
+        picked = self.selected is not None
         self.selected = None  # stepping leaves a node picked on the tree
+        before = self.cursor
         super().goto(k)
+        if picked and self.cursor == before:  # the slider did not move: redraw ourselves
+            self.refresh()
 
     # ------------------------------------------------------------------ node picking
 
-    def _tree_nodes(self) -> list[TraceNode]:
-        cur = self.trace.node_at(self.event_index())
+    def _tree_nodes(self, whole: bool = False) -> list[TraceNode]:
+        """The nodes of the tree shown, as far as the search has grown it (or all of it)."""
+        cur = nar.current_node(self.trace, self.event_index())
         if cur is None:
             return []
         root = cur
@@ -228,7 +243,7 @@ class SearchTreeExplorer(Explorer):
         ev = self.event_index()
         upto = max((e.node for e in self.trace.events[: ev + 1] if e.node is not None), default=-1)
         out = [root]
-        for n in self.trace.nodes[root.id + 1: upto + 1]:
+        for n in self.trace.nodes[root.id + 1: None if whole else upto + 1]:
             if n.status == "root":
                 break
             out.append(n)
@@ -265,9 +280,10 @@ class SearchTreeExplorer(Explorer):
         self.image.value = self.png(k)
         if node is not None:
             n = self.trace.nodes[node]
+            what = ("the state its sub-goal starts from" if n.status == "root" else
+                    f"its push ({nar.OUTCOMES[nar.outcome_of(n)][0]})")
             self.narration.value = html.escape(
-                f"Showing {nar.node_label(n)}: the world after its push"
-                f" ({nar.OUTCOMES[nar.outcome_of(n)][0]}). Step on to return to the search.", quote=False)
+                f"Showing {nar.node_label(n)}: {what}. Step on to return to the search.", quote=False)
         else:
             self.narration.value = html.escape(self.narration_text(k), quote=False)
         self._update_picker()
@@ -326,10 +342,14 @@ class SearchTreeExplorer(Explorer):
     # ------------------------------------------------------------------ try your own push
 
     def try_push(self, obj: str, angle: float) -> PushOutcome | None:
-        """Simulate a push of the learner's choice from the state shown, beside the planner's.
+        """Simulate a push of the learner's choice, beside the planner's (needs pymunk).
 
-        The push runs with the region of the node shown (its footprint, or at Level 2 the
-        region its object must leave), so termination rule 2 applies as in the search.
+        It starts where the planner's pushes of this step start: at a push, from the state
+        before that push; at an expansion, from the state its task starts from (at Level 2,
+        the state before Level 1). It runs with the region the planner's pushes of that
+        task must leave (the footprint, or at Level 2 the region the blocked object would
+        sweep), so termination rule 2 applies as in the search; an object not on that
+        region is pushed until rule 1 or the distance cap.
 
         Parameters
         ----------
@@ -345,26 +365,34 @@ class SearchTreeExplorer(Explorer):
         """
         import shapely
 
-        from ..views import _figure
+        from ..views import _figure, step_state
         from ..viz import draw_push, draw_world
 
-        node = self.node
-        state = self.trace.states[node.after] if node is not None else self.trace.states[0]
-        region = None
+        ev = self.event_index()
+        start, node, pushing = step_state(self.trace, ev, self.selected)
+        task_nodes: list[TraceNode] = []
         if node is not None:
-            polys = [shapely.Polygon(p) for p in self.trace.regions[node.region] if len(p) >= 3]
+            if pushing:
+                task_nodes = [node]
+            else:
+                task_nodes = [n for n in self.trace.nodes[node.id + 1:] if n.parent == node.id][:1]
+        state = self.trace.states[start]
+        region = None
+        why = "there is no region to clear at this step"
+        if task_nodes:
+            t = task_nodes[0]
+            polys = [shapely.Polygon(p) for p in self.trace.regions[t.region] if len(p) >= 3]
             region = shapely.union_all(polys) if polys else None
-        if region is not None and not region.intersects(
-                shapely.Polygon(self.scene.obstacle(obj).placed(state.poses[self.scene.index(obj)]))):
-            region = None  # not on the region to clear: the push runs to rule 1 or the cap
+            why = f"{obj} is not on the region to clear"
+            body = shapely.Polygon(self.scene.obstacle(obj).placed(state.poses[self.scene.index(obj)]))
+            if region is not None and not region.intersects(body):
+                region = None
         try:
-            fn = self._simulator()
+            out = self._simulator()(state, Push(obj, angle), region)
         except ImportError as exc:
             self.try_text.value = html.escape(
                 f"Trying a push needs pymunk, which is not importable ({exc}).", quote=False)
             return None
-        push = Push(obj, angle)
-        out = fn(state, push, region)
         fig = _figure(5.0, 3.0)
         ax = fig.add_subplot()
         if out.status == "infeasible":
@@ -373,24 +401,21 @@ class SearchTreeExplorer(Explorer):
             draw_push(self.scene, state, out, ax=ax)
         ax.set_aspect("equal")
         self.try_image.value = figure_png(fig)
-        mine = (f"Your push {obj} at {nar.deg(angle)}: {out.status}"
-                + (f", blocking object {out.blocking}" if out.blocking else "")
-                + f", {out.distance:.1f} cm"
-                + ("." if region is not None else f" ({obj} is not on the region to clear, so "
-                   "the push ran until rule 1 or the distance cap)."))
-        planner = [n for n in self.trace.nodes if n.before == (node.after if node else 0)
-                   and n.object == obj and n.angle is not None
-                   and abs((n.angle - angle + math.pi) % (2 * math.pi) - math.pi) < 1e-6]
-        if planner:
-            p = planner[0]
-            mine += f" The planner tried the same push as n{p.id}: {p.status}" + (
-                f", blocked by {p.blocking}." if p.blocking else ".")
-        chosen = [n for n in self.trace.nodes if n.before == (node.after if node else 0)
-                  and n.result in ("solved", "subgoal")]
-        if chosen:
-            mine += " From this state the planner's successful push: " + ", ".join(
-                f"{n.object} at {nar.deg(n.angle)}" for n in chosen[:3]) + "."
-        self.try_text.value = html.escape(mine, quote=False)
+        text = f"Your push {obj} at {nar.deg(angle)}: {_outcome_words(out.status, out.blocking)}, "
+        text += f"{out.distance:.1f} cm" + ("." if region is not None else
+                                           f" ({why}, so the push ran until rule 1 or the distance cap).")
+        tree = self._tree_nodes(whole=True)
+        same = [n for n in tree if n.before == start and n.object == obj and n.angle is not None
+                and abs((n.angle - angle + math.pi) % (2 * math.pi) - math.pi) < 1e-6]
+        if same:
+            p = same[0]
+            text += (f" The planner tried the same push as n{p.id}: "
+                     f"{_outcome_words(p.status, p.blocking)}.")
+        good = [n for n in tree if n.before == start and n.result in ("solved", "subgoal")]
+        if good:
+            text += " From this state the planner's push(es) that worked: " + ", ".join(
+                f"{n.object} at {nar.deg(n.angle)} (n{n.id})" for n in good[:3]) + "."
+        self.try_text.value = html.escape(text, quote=False)
         return out
 
     def _simulator(self) -> SimulateFn:

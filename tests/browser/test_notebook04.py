@@ -1,7 +1,7 @@
 """Notebook 04 (Level 2 search) in a real browser: the trace explorer renders and steps.
 
-The explorer's widget contract (namo_edu.widgets): a VBox holding the buttons "⏮", "◀ Back",
-"Step ▶", "⏭", a Play, an IntSlider, an HTML header with class ``namo-header`` ("IDBFS depth 1 ·
+The explorer's widget contract (namo_edu.widgets): a VBox holding the buttons "|◀ first", "◀ Back",
+"Step ▶", "last ▶|", a Play, an IntSlider, an HTML header with class ``namo-header`` ("IDBFS depth 1 ·
 step 1/198"), an HTML narration with class ``namo-narration`` (one sentence per step) and an
 Image with class ``namo-view``. Screenshots go to ``test-artifacts/`` at the repository root
 (``NAMO_EDU_SHOT_DIR`` overrides); they are not kept in git.
@@ -111,7 +111,7 @@ def test_voila_level2_step_back(voila_server: str, page: Page) -> None:
     assert k0 == 1, f"explorer starts at step {k0}, not 1: {h0!r}"
     assert n >= 4, f"the trace has only {n} steps; this test steps to 4 and back"
     expect(box.locator("img.namo-view").first).to_be_visible()
-    for label in ("⏮", "⏭"):
+    for label in ("|◀ first", "last ▶|"):
         expect(_button(box, label)).to_be_visible()
     step, back = _button(box, "Step ▶"), _button(box, "◀ Back")
 

@@ -1,0 +1,202 @@
+"""The teaching notebooks: committed clean, thin, and each one runs and shows what it promises.
+
+Every notebook in ``notebooks/`` is executed top to bottom in a fresh ``python3`` kernel with
+``NAMO_EDU_FAST=1`` (the notebooks' parameters cell shrinks samples and budgets when it is
+set) and ``MPLBACKEND=Agg``, then its outputs are checked: no error, no traceback or warning
+on stderr, and the pictures, explorers and numbers the prose talks about. Explorers are
+checked through the widget state nbclient stores: their header must read step 1.
+
+The structure tests read the committed files only: no outputs, no execution counts, no
+stored widget state; one ``parameters`` cell that reads ``NAMO_EDU_FAST``; a title citing
+the paper; an Exercise at the end.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+nbformat = pytest.importorskip("nbformat")
+nbclient = pytest.importorskip("nbclient", reason="needs the test extra: pip install -e '.[test]'")
+
+pytestmark = pytest.mark.notebooks
+
+NOTEBOOKS_DIR = Path(__file__).resolve().parents[1] / "notebooks"
+NOTEBOOKS = sorted(NOTEBOOKS_DIR.glob("*.ipynb"))
+EXPECTED = [
+    "01_world_and_push.ipynb",
+    "02_placement.ipynb",
+    "03_level1_search.ipynb",
+    "04_level2_search.ipynb",
+    "05_iterative_deepening.ipynb",
+    "06_shrinking_rrt.ipynb",
+    "07_minimal_collision.ipynb",
+    "08_table_one.ipynb",
+]
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
+FAST_LINE = 'FAST = os.environ.get("NAMO_EDU_FAST", "0") == "1"'
+CELL_TIMEOUT = 300  # s per cell; a whole notebook takes well under 30 s in fast mode
+
+#: What each executed notebook must show. ``text``: regexes over its stdout and text
+#: outputs; ``mimes``: output types it must display; ``header``: a regex (searched) that the
+#: header of one of its explorers (the widget with class ``namo-header``) must match: the
+#: explorer opens at its first step.
+EXPECT: dict[str, dict[str, Any]] = {
+    "01": {"mimes": {"image/png", "image/gif"},
+           "text": [r"push o9 at 90°: cleared after [\d.]+ cm",
+                    r"push o11 at 180°: blocked after [\d.]+ cm; blocking object: o10\b"]},
+    "02": {"mimes": {WIDGET_VIEW}, "header": r"^angle 0° ·.* \d+/\d+$",
+           "text": [r"plan: .*\(Level 1\).* · footprint cleared"]},
+    "03": {"mimes": {WIDGET_VIEW}, "header": r"^IDBFS depth 0 ·.* step 1/\d+$",
+           "text": [r"plan: o13 at \d+° \(Level 1\), o11 at \d+° \(Level 1\) · footprint cleared"]},
+    # The browser test presses Step ×3 and Back on this explorer and expects "step 3/N".
+    "04": {"mimes": {WIDGET_VIEW}, "header": r"^IDBFS depth 0 ·.* step 1/\d+$",
+           "text": [r"plan: o14 at 0° \(Level 2\), o13 at 90° \(Level 2\) · footprint cleared"]},
+    "05": {"mimes": {WIDGET_VIEW}, "header": r"^IDBFS depth 0 ·.* 1/3$",
+           "text": [r"IDBFS depth 1: +\d+ pushes \(Level 1: \d+\), 0 repeated",
+                    r"IDBFS depth 2: +\d+ pushes \(Level 1: \d+, Level 2: \d+\), [1-9]\d* repeated"]},
+    "06": {"mimes": {WIDGET_VIEW}, "header": r"\bsample 0 · shrink step 0 · scale 1\.00 ·.* step 1/\d+$",
+           "text": [r"plan: .* · footprint cleared", r"deepest shrink step: [1-9]"]},
+    "07": {"mimes": {WIDGET_VIEW, "image/png"}, "header": r"^IDBFS depth 0 ·.* step 1/\d+$",
+           "text": [r"plan: .* · footprint cleared", r"validated: True",
+                    r"✓ condition 3: objects stationary"]},
+    "08": {"mimes": {"text/markdown", "image/png"},
+           "text": [r"# Table I: successes per clutter level",
+                    r"\| rrt \| ours \|", r"\| straight \| ours \|", r"\| mincol \| ours \|",
+                    r"no-level2 +success=False"]},
+}
+
+
+def _read(path: Path) -> Any:
+    return nbformat.read(path, as_version=4)
+
+
+def _stem(path: Path) -> str:
+    return path.name.split("_", 1)[0]
+
+
+def _ids(paths: list[Path]) -> list[str]:
+    return [p.stem for p in paths]
+
+
+def test_the_eight_notebooks_are_there() -> None:
+    assert [p.name for p in NOTEBOOKS] == EXPECTED
+    assert set(EXPECT) == {_stem(p) for p in NOTEBOOKS}
+
+
+# ---------------------------------------------------------------------------- committed files
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
+def test_committed_without_outputs(path: Path) -> None:
+    nb = _read(path)
+    nbformat.validate(nb)
+    dirty = [i for i, c in enumerate(nb.cells)
+             if c.cell_type == "code" and (c.outputs or c.execution_count is not None)]
+    assert not dirty, f"{path.name}: cells {dirty} have outputs or execution counts; strip them"
+    assert "widgets" not in nb.metadata, f"{path.name}: stored widget state; strip it"
+    assert nb.metadata.kernelspec.name == "python3"
+    assert nb.metadata.kernelspec.language == "python"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
+def test_one_parameters_cell_reads_the_fast_switch(path: Path) -> None:
+    nb = _read(path)
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    tagged = [c for c in nb.cells if "parameters" in c.metadata.get("tags", [])]
+    assert len(tagged) == 1, f"{path.name}: {len(tagged)} cells tagged 'parameters', want 1"
+    cell = tagged[0]
+    assert cell is code[0], f"{path.name}: the parameters cell must be the first code cell"
+    assert "import os" in cell.source and FAST_LINE in cell.source
+    # Heavy settings shrink in fast mode: at least one setting depends on FAST.
+    assert re.search(r"\bif FAST else\b", cell.source), f"{path.name}: no setting depends on FAST"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
+def test_title_prose_and_exercise(path: Path) -> None:
+    nb = _read(path)
+    first, last = nb.cells[0], nb.cells[-1]
+    assert first.cell_type == "markdown" and first.source.startswith("# "), f"{path.name}: no title"
+    assert re.search(r"Sec\. (III|IV|V)", first.source), f"{path.name}: the title cell cites no section"
+    assert last.cell_type == "markdown" and re.match(r"#+ *Exercise", last.source), (
+        f"{path.name}: the last cell must be an Exercise")
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
+def test_notebooks_are_thin(path: Path) -> None:
+    """No algorithm code in a notebook: no functions or classes, no physics engine of its own."""
+    for i, c in enumerate(_read(path).cells):
+        if c.cell_type != "code":
+            continue
+        assert not re.search(r"^\s*(def|class|async def) ", c.source, re.M), (
+            f"{path.name}: cell {i} defines code")
+        assert not re.search(r"^\s*(import|from) (pymunk|shapely)\b", c.source, re.M), (
+            f"{path.name}: cell {i} uses the geometry or physics engine directly")
+
+
+# ---------------------------------------------------------------------------- execution
+
+
+def _outputs(nb: Any) -> list[Any]:
+    return [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
+
+
+def _texts(nb: Any) -> str:
+    parts = []
+    for o in _outputs(nb):
+        if o.output_type == "stream" and o.name == "stdout":
+            parts.append(o.text)
+        elif o.output_type in ("execute_result", "display_data"):
+            for mime in ("text/plain", "text/markdown"):
+                if mime in o.get("data", {}):
+                    parts.append(o.data[mime])
+    return "\n".join(parts)
+
+
+def _widget_models(nb: Any) -> dict[str, Any]:
+    state = nb.metadata.get("widgets", {}).get(WIDGET_STATE, {})
+    models: dict[str, Any] = state.get("state", {})
+    return models
+
+
+def _headers(nb: Any) -> list[str]:
+    return [m["state"].get("value", "") for m in _widget_models(nb).values()
+            if m.get("model_name") == "HTMLModel" and "namo-header" in m["state"].get("_dom_classes", [])]
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
+def test_notebook_runs_in_fast_mode(path: Path, monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    monkeypatch.setenv("NAMO_EDU_FAST", "1")
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+    monkeypatch.setenv("TMPDIR", str(tmp_path))  # the kernel's temporary files land here
+    nb = _read(path)
+    client = nbclient.NotebookClient(nb, timeout=CELL_TIMEOUT, kernel_name="python3",
+                                     resources={"metadata": {"path": str(NOTEBOOKS_DIR)}})
+    client.execute()
+
+    outs = _outputs(nb)
+    errors = [f"{o.ename}: {o.evalue}" for o in outs if o.output_type == "error"]
+    assert not errors, f"{path.name}: {errors}"
+    stderr = "".join(o.text for o in outs if o.output_type == "stream" and o.name == "stderr")
+    assert not re.search(r"Traceback|Warning\b|Error\b", stderr), f"{path.name} wrote to stderr:\n{stderr}"
+
+    expect = EXPECT[_stem(path)]
+    mimes = {m for o in outs for m in o.get("data", {})}
+    assert expect["mimes"] <= mimes, f"{path.name}: missing outputs {expect['mimes'] - mimes}"
+    text = _texts(nb)
+    for pattern in expect["text"]:
+        assert re.search(pattern, text), f"{path.name}: no output matches {pattern!r}:\n{text}"
+
+    if WIDGET_VIEW in expect["mimes"]:
+        models = _widget_models(nb)
+        views = [o.data[WIDGET_VIEW]["model_id"] for o in outs if WIDGET_VIEW in o.get("data", {})]
+        assert views and all(v in models for v in views), f"{path.name}: a displayed widget has no state"
+        headers = _headers(nb)
+        assert headers, f"{path.name}: no explorer header in the widget state"
+        # The first explorer opens at its first step (notebook 04: what the browser test needs).
+        assert any(re.search(expect["header"], h) for h in headers), (
+            f"{path.name}: no explorer header matches {expect['header']!r}: {headers}")
