@@ -54,8 +54,8 @@ class Explorer:
     Attributes
     ----------
     first_btn, back_btn, step_btn, last_btn : ipywidgets.Button
-        "|◀ first" (⏮), "◀ Back", "Step ▶", "last ▶|" (⏭): plain glyphs that every browser
-        font has.
+        ``"|◀ first"`` (⏮), ``"◀ Back"``, ``"Step ▶"``, ``"last ▶|"`` (⏭): plain glyphs that
+        every browser font has.
     play : ipywidgets.Play
         Plays the steps in the browser (linked to the slider there).
     speed : ipywidgets.Dropdown
@@ -77,10 +77,10 @@ class Explorer:
             raise ValueError("an explorer needs at least one step")
         self.n_steps = n_steps
         self._cache: OrderedDict[tuple[Any, ...], bytes] = OrderedDict()
-        self.first_btn = W.Button(description="|◀ first", tooltip="first step", layout=W.Layout(width="80px"))
+        self.first_btn = W.Button(description="|◀ first", tooltip="first step", layout=W.Layout(width="auto"))
         self.back_btn = W.Button(description="◀ Back", tooltip="one step back")
         self.step_btn = W.Button(description="Step ▶", tooltip="one step forward")
-        self.last_btn = W.Button(description="last ▶|", tooltip="last step", layout=W.Layout(width="80px"))
+        self.last_btn = W.Button(description="last ▶|", tooltip="last step", layout=W.Layout(width="auto"))
         self.play = W.Play(min=0, max=n_steps - 1, value=0, interval=SPEEDS["1×"], description="Play")
         self.speed = W.Dropdown(options=list(SPEEDS), value="1×", description="speed",
                                 layout=W.Layout(width="140px"))
@@ -96,7 +96,8 @@ class Explorer:
         self.queue.add_class("namo-queue")
         self.timeline = W.HTML()
         self.timeline.add_class("namo-timeline")
-        self.image = W.Image(format="png")
+        # Natural size (no blurry upscaling), shrunk only to fit a narrow page.
+        self.image = W.Image(format="png", layout=W.Layout(width="auto", max_width="100%"))
         self.image.add_class("namo-view")
         self.markers = markers or []
         self.first_btn.on_click(lambda _: self.first())
@@ -286,7 +287,15 @@ class Explorer:
         return [self.narration_text(k) for k in range(self.n_steps)]
 
     def _repr_mimebundle_(self, **kwargs: Any) -> Any:
-        return self.widget._repr_mimebundle_(**kwargs)
+        """The live widget, plus the current step as PNG and text for pages without a kernel."""
+        bundle = self.widget._repr_mimebundle_(**kwargs)
+        data = bundle[0] if isinstance(bundle, tuple) else bundle
+        if isinstance(data, dict):
+            data = dict(data)
+            data["image/png"] = base64.b64encode(self.png(self.cursor)).decode("ascii")
+            data["text/plain"] = f"{self.header_text(self.cursor)}: {self.narration_text(self.cursor)}"
+            return (data, bundle[1]) if isinstance(bundle, tuple) else data
+        return bundle
 
     # ------------------------------------------------------------------ exports
 
