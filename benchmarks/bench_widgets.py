@@ -75,13 +75,13 @@ def main() -> None:
         p90 = ts[min(len(ts) - 1, int(0.9 * len(ts)))]
         print(f"{name:<20} {len(ts):>5} {1000 * med:>10.1f} {1000 * p90:>8.1f} {1000 * ts[-1]:>8.1f} "
               f"{med / base:>11.2f}")
-        # Stepping back to a step already seen is a cache hit.
     ex = explorers[0][1]
-    ex.goto(5)
+    for k in range(4, 9):
+        ex.goto(k)  # seen once: cached
     t0 = time.perf_counter()
-    ex.goto(4)
-    ex.goto(5)
-    print(f"back and forth over cached steps: {1000 * (time.perf_counter() - t0) / 2:.1f} ms per step")
+    for k in [*range(8, 3, -1), *range(5, 9)]:
+        ex.goto(k)
+    print(f"back and forth over steps already seen: {1000 * (time.perf_counter() - t0) / 9:.1f} ms per step")
 
 
 if __name__ == "__main__":

@@ -96,9 +96,15 @@ def figure_png(fig: Figure, dpi: float = 72) -> bytes:
     bytes
         A PNG file.
     """
+    from PIL import Image
+
+    # Draw once at the target resolution and encode RGB with light compression: savefig's
+    # default (RGBA, level 6) costs more than the drawing.
+    fig.set_dpi(dpi)
+    fig.canvas.draw()
+    rgba = np.asarray(fig.canvas.buffer_rgba())  # type: ignore[attr-defined]
     buf = io.BytesIO()
-    # Light compression: encoding at the default level costs more than drawing.
-    fig.savefig(buf, format="png", dpi=dpi, pil_kwargs={"compress_level": 1})
+    Image.fromarray(rgba[..., :3]).save(buf, format="PNG", compress_level=1)
     return buf.getvalue()
 
 
@@ -590,8 +596,10 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
                        hatch="" if ok else "//")
         ladder_ax.text(max(float(a["area"]), 0.01) + 0.02, row,
                        f"scale {float(a['scale']):.2f} {'✓' if ok else '✗'}", va="center", fontsize=7)
-    top = max([shrink_step(float(a["area"])) for _, a in rungs] + [5])
-    ladder_ax.set_yticks(range(top + 1), [f"shrink step {r}" for r in range(top + 1)], fontsize=6)
+    tried = sorted({shrink_step(float(a["area"])) for _, a in rungs})
+    top = max([*tried, 5])
+    ladder_ax.set_yticks(tried, [f"shrink step {r}" for r in tried], fontsize=6)
+    ladder_ax.set_xticks([0, 0.5, 1.0])
     ladder_ax.set_ylim(top + 0.6, -0.6)
     ladder_ax.set_xlim(0, 1.45)
     ladder_ax.set_xlabel("body area (× full size)", fontsize=8)
@@ -621,7 +629,10 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
     world_ax.set_xlim(x0 - 0.6, x1 + 0.6)
     world_ax.set_ylim(y0 - 0.6, y1 + 0.6)
     world_ax.set_aspect("equal")
-    world_ax.tick_params(labelsize=7)
+    world_ax.set_xticks([])  # ticks cost more to draw than the trees; the walls show the room
+    world_ax.set_yticks([])
+    world_ax.set_xlabel(f"{x1 - x0:g} × {y1 - y0:g} cm", fontsize=8)
+    world_ax.set_ylabel("")
     world_ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     if caption:
         fig.text(0.01, 0.01, "\n".join(textwrap.wrap(caption, 150)), fontsize=8, va="bottom")
@@ -696,7 +707,10 @@ def placement_figure(
     if near:
         map_ax.legend(loc="upper right", fontsize=7)
     for ax in (occ_ax, mask_ax, map_ax):
-        ax.tick_params(labelsize=7)
+        ax.set_xticks([])  # cheaper to draw; the titles and the colour bar carry the units
+        ax.set_yticks([])
+    occ_ax.set_xlabel(f"{x1 - x0:g} × {y1 - y0:g} cm", fontsize=8)
+    mask_ax.set_xlabel(f"{scene.path.length:g} × {scene.path.width:g} cm path", fontsize=8)
     if caption:
         fig.text(0.01, 0.01, "\n".join(textwrap.wrap(caption, 150)), fontsize=8, va="bottom")
     return fig

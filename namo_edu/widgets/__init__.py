@@ -7,9 +7,10 @@
 * :class:`PlacementExplorer` — occupancy grid ⊛ path mask = overlap map (Sec. IV-A);
 * :class:`IDBFSExplorer` — one small tree per IDBFS depth limit (Sec. IV-C).
 
-Every explorer has the controls |◀ first, ◀ Back, Step ▶, last ▶|, Play with a speed, and a slider; it
-starts paused; ``step()``, ``back()``, ``goto(k)`` do what the buttons do; and
-``save_pngs``, ``save_gif`` and ``to_html`` export its steps (an offline HTML player).
+Every explorer has the controls ``|◀ first``, ``◀ Back``, ``Step ▶``, ``last ▶|``, Play with
+a speed, and a slider; it starts paused; ``step()``, ``back()``, ``goto(k)`` do what the
+buttons do; and ``save_pngs``, ``save_gif`` and ``to_html`` export its steps (an offline
+HTML player).
 Display one by leaving it as the last expression of a notebook cell.
 """
 

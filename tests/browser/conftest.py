@@ -63,6 +63,8 @@ def _require_chromium() -> None:
     autouse, so it runs before pytest-playwright's session ``browser`` fixture tries to launch.
     """
     if _chromium_path is None:
+        if os.environ.get("NAMO_EDU_REQUIRE_BROWSER") == "1":  # CI: a missing browser is a failure
+            pytest.fail(f"NAMO_EDU_REQUIRE_BROWSER=1 but there is no chromium at {CHROMIUM}")
         pytest.skip(
             f"browser tests need Debian's chromium at {CHROMIUM} (apt-get install -y chromium, "
             "or set CHROMIUM=/path/to/chromium); never `playwright install`"
