@@ -64,7 +64,9 @@ nitpicky = False
 
 # ---------------------------------------------------------------------------- MyST and notebooks
 
-myst_enable_extensions = ["colon_fence", "deflist"]
+# dollarmath: the notebooks' $O_j$ become math. MathJax comes from its CDN when a reader
+# opens a page (nothing is fetched at build time); offline, the TeX source shows.
+myst_enable_extensions = ["colon_fence", "deflist", "dollarmath"]
 myst_heading_anchors = 3
 
 nb_execution_mode = "force"  # notebooks are committed without outputs
