@@ -472,22 +472,23 @@ def search_figure(
 # ---------------------------------------------------------------------------- RRT
 
 
-def _draw_tree(ax: Axes, tree: dict[str, Any], colour: str, style: str, label: str) -> Any:
+def _draw_tree(ax: Axes, tree: dict[str, Any], colour: str, width: float, label: str) -> Any:
     from matplotlib.collections import LineCollection
 
     q = np.asarray(tree["q"], dtype=float).reshape(-1, 3)
     parent = np.asarray(tree["parent"], dtype=int)
     keep = parent >= 0
     segs = np.stack([q[keep, :2], q[parent[keep], :2]], axis=1) if keep.any() else np.zeros((0, 2, 2))
-    lc = LineCollection(list(segs), colors=colour, linewidths=0.6, linestyles=style, zorder=3,
+    lc = LineCollection(list(segs), colors=colour, linewidths=width, zorder=3,
                         label=f"{label} ({len(q)} nodes)")
     ax.add_collection(lc)
     return lc
 
 
 def _draw_rrt_attempt(scene: Scenario, att: dict[str, Any], ax: Axes) -> list[Any]:
-    out = [_draw_tree(ax, att["start_tree"], OKABE_ITO["bluish_green"], "solid", "start tree"),
-           _draw_tree(ax, att["goal_tree"], OKABE_ITO["reddish_purple"], "dashed", "goal tree")]
+    # Styled apart by colour and width (dashes would double the drawing time of a step).
+    out = [_draw_tree(ax, att["start_tree"], OKABE_ITO["bluish_green"], 1.0, "start tree"),
+           _draw_tree(ax, att["goal_tree"], OKABE_ITO["reddish_purple"], 0.5, "goal tree")]
     for pose in (scene.start, scene.goal):
         out += draw_robot(pose, scene.robot, ax=ax, scale=float(att["scale"]), edgecolor="#333333",
                           linewidth=1.0)
@@ -555,7 +556,7 @@ def ordered_overlaps(scene: Scenario, state: WorldState, path: Sequence[Pose]) -
 
 
 def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, caption: str = "",
-               width: float = 10.0, subgoals: Sequence[str] | None = None) -> Figure:
+               width: float = 10.0, subgoals: Sequence[str] | None = None, legend: bool = True) -> Figure:
     """One rung of the shrink ladder and its two trees, or the hand-off to the push planner.
 
     Parameters
@@ -573,6 +574,9 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
         Figure width in inches.
     subgoals
         The hand-off's objects in order, if already computed (:func:`ordered_overlaps`).
+    legend
+        Draw the legend (the explorer shows it as text instead: text is most of the cost
+        of drawing a step).
 
     Returns
     -------
@@ -594,8 +598,9 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
         ladder_ax.barh(row, max(float(a["area"]), 0.01), height=0.7, color=colour,
                        alpha=1.0 if i == attempt else 0.35, edgecolor="black" if i == attempt else "none",
                        hatch="" if ok else "//")
-        ladder_ax.text(max(float(a["area"]), 0.01) + 0.02, row,
-                       f"scale {float(a['scale']):.2f} {'✓' if ok else '✗'}", va="center", fontsize=7)
+        if i == attempt or ok:
+            ladder_ax.text(max(float(a["area"]), 0.01) + 0.02, row,
+                           f"scale {float(a['scale']):.2f} {'✓' if ok else '✗'}", va="center", fontsize=7)
     tried = sorted({shrink_step(float(a["area"])) for _, a in rungs})
     top = max([*tried, 5])
     ladder_ax.set_yticks(tried, [f"shrink step {r}" for r in tried], fontsize=6)
@@ -621,7 +626,7 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
                               bbox={"boxstyle": "circle", "fc": "white", "ec": "black"})
         world_ax.set_title(f"hand-off: sub-goals {', '.join(names) or 'none'}", fontsize=9)
     else:
-        draw_world(scene, start, ax=world_ax)
+        draw_world(scene, start, ax=world_ax, labels=False)  # the trees matter here, not the names
         _draw_rrt_attempt(scene, att, world_ax)
         world_ax.set_title(f"RRT-Connect at scale {float(att['scale']):.2f}: "
                            f"{'path found' if att['success'] else att['reason']}", fontsize=9)
@@ -633,7 +638,8 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
     world_ax.set_yticks([])
     world_ax.set_xlabel(f"{x1 - x0:g} × {y1 - y0:g} cm", fontsize=8)
     world_ax.set_ylabel("")
-    world_ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
+    if legend:
+        world_ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     if caption:
         fig.text(0.01, 0.01, "\n".join(textwrap.wrap(caption, 150)), fontsize=8, va="bottom")
     return fig

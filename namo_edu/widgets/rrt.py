@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import ipywidgets as W
+
 from ..model import Pose
 from ..trace import SearchTrace
 from ..views import figure_png, ordered_overlaps, rrt_figure, scene_of, shrink_step
@@ -87,7 +89,23 @@ class RRTExplorer(Explorer):
         i, handoff = self.steps_[k]
         names = self.subgoals(k) if handoff else None
         return figure_png(rrt_figure(self.trace, i, handoff=handoff, subgoals=names,
-                                     caption=self.caption(k) if caption else ""))
+                                     caption=self.caption(k) if caption else "", legend=caption))
+
+    def _layout(self) -> list[W.Widget]:
+        from ..viz import COLOURS, OKABE_ITO
+
+        legend = W.HTML(
+            "<small><b>world:</b> "
+            f'<span style="color:{OKABE_ITO["bluish_green"]}">━ start tree (thick)</span> · '
+            f'<span style="color:{OKABE_ITO["reddish_purple"]}">─ goal tree (thin)</span> · '
+            f'<span style="color:{OKABE_ITO["orange"]}">★</span> where the trees met · ━ path · '
+            f'<span style="color:{COLOURS["footprint"]}">▨</span> full-size body swept (hand-off) · '
+            "numbers: the sub-goals in order · <b>ladder:</b> bar = body area, "
+            f'<span style="color:{OKABE_ITO["bluish_green"]}">■ ✓ found a path</span>, '
+            f'<span style="color:{OKABE_ITO["vermillion"]}">▨ ✗ failed</span></small>')
+        legend.add_class("namo-legend")
+        base = super()._layout()
+        return [*base[:3], legend, *base[3:]]
 
     def header_text(self, k: int) -> str:
         i, handoff = self.steps_[k]
