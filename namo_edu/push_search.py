@@ -577,6 +577,21 @@ class PushSearch:
             if task.level not in levels_seen:
                 levels_seen.add(task.level)
                 trace.emit("level", level=task.level, object=task.obj)
+            region_now = self.overlap(task.start, task.region)
+            if task.obj not in region_now:
+                # A push further down the chain already moved this object out of its region:
+                # there is nothing to push (Sec. III asks d > 0 of every push).
+                trace.emit("pruned", node=task.parent, object=task.obj,
+                           reason=f"{task.obj} is already out of its region: no push needed")
+                if task.stack:  # means-end: go on up the chain, retry the object above
+                    up_obj, up_region = task.stack[-1]
+                    queue.appendleft(_Task(task.parent, up_obj, up_region, task.start, task.stack[:-1],
+                                           task.level, task.chain))
+                    trace.emit("queued", node=task.parent, object=up_obj, level=task.level, position=0)
+                elif len(self.overlap(task.start, fp)) < len(before):  # Sec. IV-C: the sub-goal test
+                    trace.emit("solved", node=task.parent, object=target, pushes=len(task.chain))
+                    return SubgoalSolution(task.chain, task.start)
+                continue
             in_chain = sum(1 for p in task.chain if p.object == task.obj)
             if used.get(task.obj, 0) + in_chain >= k_max:
                 trace.emit("pruned", node=task.parent, object=task.obj,
