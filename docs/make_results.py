@@ -83,6 +83,10 @@ ACCOUNT = """\
   checked poses now sends the search on). The one row that change affects — the one whose
   plan the validator rejected — was rerun with it; every other row is what the fixed
   code gives too (it only acts when a path would be rejected).
+* **One fix after the runs.** The push search used to record a 0 cm "push" when it
+  retried an object that an earlier push of its means-end chain had already moved out of
+  its region (Sec. III asks d > 0); it now goes straight on up the chain. Plans without
+  such a push are unchanged; the saved runs were not redone for it.
 """
 
 
