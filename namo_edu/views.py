@@ -399,10 +399,14 @@ def draw_step_world(trace: SearchTrace, step: int, *, ax: Axes, node: int | None
     if n is None:
         return draw_world(scene, trace.states[state], ax=ax)
     root = _root_of(trace, n)
+    # Name the objects this step is about: the sub-goal's, the push's, the queue's.
+    names = {*root.overlap_before, n.subgoal, n.goal, *n.moved,
+             *(x for x in (n.object, n.blocking) if x and x != "wall"),
+             *(q.object for q in nar.queue_items(trace, step))}
     if pushing:
-        artists += draw_push(scene, trace.states[n.before], node_outcome(trace, n), ax=ax)
+        artists += draw_push(scene, trace.states[n.before], node_outcome(trace, n), ax=ax, labels=names)
     else:
-        artists += draw_world(scene, trace.states[state], ax=ax)
+        artists += draw_world(scene, trace.states[state], ax=ax, labels=names)
     artists += draw_footprint(_polygons(trace.regions[root.region]), ax=ax)
     if n.region != root.region:  # a Level-k region: where the blocked object would go
         from matplotlib.patches import Polygon as Patch

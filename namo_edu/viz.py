@@ -198,7 +198,7 @@ def draw_world(
     *,
     ax: Axes | None = None,
     highlight: Collection[str] = (),
-    labels: bool = True,
+    labels: bool | Collection[str] = True,
     alpha: float = 1.0,
     outline: str | None = None,
 ) -> list[Artist]:
@@ -219,7 +219,8 @@ def draw_world(
     highlight
         Names of objects to emphasise with a thick black outline.
     labels
-        Write each object's name at its centroid.
+        Write each object's name at its centroid; or only these objects' names (a
+        collection of names: fewer texts draw faster and clutter less).
     alpha
         Opacity of the objects (faces and outlines), e.g. 0.3 for a faint earlier state.
     outline
@@ -276,7 +277,10 @@ def draw_world(
             label=_legend_label(seen, kind), **style,
         ))
     if labels:
+        named = None if labels is True else set(labels)
         for obstacle, verts in zip(scenario.obstacles, scenario.polygons(state), strict=True):
+            if named is not None and obstacle.name not in named:
+                continue
             cx, cy = polygon_centroid(verts)
             artists.append(ax.text(
                 cx, cy, obstacle.name, ha="center", va="center", fontsize=8,
@@ -376,7 +380,8 @@ def _polygon_parts(region: BaseGeometry) -> list[Any]:
 
 
 def draw_push(
-    scenario: Scenario, before: WorldState, outcome: PushOutcome, *, ax: Axes | None = None
+    scenario: Scenario, before: WorldState, outcome: PushOutcome, *, ax: Axes | None = None,
+    labels: bool | Collection[str] = True,
 ) -> list[Artist]:
     """Draw one simulated push: what moved, where, and what stopped it.
 
@@ -398,6 +403,8 @@ def draw_push(
         What :meth:`namo_edu.physics.World.simulate_push` returned.
     ax
         Axes to draw on; a new figure if None.
+    labels
+        Which objects to name, as in :func:`draw_world`.
 
     Returns
     -------
@@ -411,7 +418,7 @@ def draw_push(
     _check_names(scenario, (name, *outcome.moved), "outcome")
     if ax is None:
         ax = _new_axes(scenario)
-    artists = draw_world(scenario, outcome.state, ax=ax, highlight=(name,))
+    artists = draw_world(scenario, outcome.state, ax=ax, highlight=(name,), labels=labels)
     artists += _draw_ghosts_and_trails(scenario, before, outcome, ax, len(outcome.frames))
 
     # The push direction, from the pushed object's centroid before the push.
