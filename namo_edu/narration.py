@@ -74,6 +74,26 @@ def deg(angle: float | None) -> str:
     return f"{round(math.degrees(angle)) % 360}°"
 
 
+def blocker_words(blocking: str | None) -> str:
+    """A blocking object in words: its name, or ``"a wall or a fixed object"`` for ``"wall"``.
+
+    Parameters
+    ----------
+    blocking
+        A :attr:`~namo_edu.model.PushOutcome.blocking` value.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> blocker_words("wall"), blocker_words("o14")
+    ('a wall or a fixed object', 'o14')
+    """
+    return "a wall or a fixed object" if blocking == "wall" else str(blocking)
+
+
 def outcome_of(node: TraceNode) -> str:
     """The key of :data:`OUTCOMES` a node is shown with.
 
@@ -161,18 +181,7 @@ def queue_items(trace: SearchTrace, step: int) -> list[QueueItem]:
         Retries of a Level-1 object after its blocker moved go to the front, new Level-k
         tasks to the back, exactly as the search did.
     """
-    queue: list[QueueItem] = []
-    for ev in trace.events[: step + 1]:
-        if ev.kind == "queued":
-            pos = ev.data.get("position")
-            item = QueueItem(int(ev.data["node"]), str(ev.data["object"]), int(ev.data["level"]))
-            queue.insert(len(queue) if pos is None else int(pos), item)
-        elif ev.kind == "expand":
-            n = int(ev.data["node"])
-            queue = [q for q in queue if q.node != n]
-        elif ev.kind in ("subgoal", "placement", "subgoal_failed", "solved", "plan"):
-            queue.clear()  # the search of this sub-goal is over: its waiting tasks are dropped
-    return queue
+    return [QueueItem(*task) for task in trace.queue_tasks_at(step)]
 
 
 def _context(trace: SearchTrace, step: int) -> dict[str, object]:
@@ -254,7 +263,7 @@ def task_state(trace: SearchTrace, node: TraceNode) -> int:
     int
         An index into ``trace.states``.
     """
-    kids = [n for n in trace.nodes[node.id + 1:] if n.parent == node.id][:1]
+    kids = trace.children(node.id)
     if kids:
         return kids[0].before
     if node.status == "root" or node.result == "subgoal":
@@ -400,7 +409,7 @@ def _push_sentence(trace: SearchTrace, node: TraceNode, step: int) -> str:
         return (f"{what} moved it out of {node.goal}'s way after {dist} (termination rule 2). "
                 f"Next: retry {node.goal} from here{cached}.")
     if node.status == "blocked":
-        who = "a wall or a fixed object" if node.blocking == "wall" else node.blocking
+        who = blocker_words(node.blocking)
         s = f"{what} stopped after {dist} (termination rule 1): it ran into {who}{cached}."
         if _queued_under(trace, node.id):
             s += (f" Level {node.level + 1}: back at the state before Level {node.level}, "
@@ -574,6 +583,7 @@ def timeline(trace: SearchTrace) -> list[Marker]:
 
 __all__ = [
     "MARKERS",
+    "blocker_words",
     "OUTCOMES",
     "Marker",
     "QueueItem",

@@ -22,13 +22,14 @@ from __future__ import annotations
 import math
 import os
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import shapely
 from numpy.typing import NDArray
+from shapely.geometry.base import BaseGeometry
 
 from .geometry import CollisionChecker, overlapping, path_ends, straight_path, swept_body
 from .model import (
@@ -482,8 +483,7 @@ def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> Plan
                 rung = ladder.index(sh.scale)
                 shrink_steps = max(shrink_steps, rung)
                 first_rung = rung  # later candidates start where this one found a path
-                poses = densify(sh.path, FOOTPRINT_STEP, FOOTPRINT_ANGLE)
-                fp = swept_body(poses, scenario.robot)
+                poses, fp = path_footprint(scenario, sh.path)
                 rid = search.region(fp)
                 on = search.overlap(start, rid)
                 area = sum(fp.intersection(shapely.Polygon(v)).area for v in scenario.polygons(start))
@@ -503,7 +503,7 @@ def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> Plan
                 plan_pushes: tuple[PlannedPush, ...] = ()
                 if on:
                     res = search.clear_footprint(start, fp, depth, i,
-                                                 order=_order_along(scenario, start, poses))
+                                                 order=order_along(scenario, start, poses))
                     if not res.success:
                         continue
                     state, plan_pushes = res.state, res.pushes
@@ -532,8 +532,77 @@ def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> Plan
                       tuple(path), stats, trace)
 
 
-def _order_along(scenario: Scenario, state: WorldState, poses: list[Pose]) -> Callable[[str], float]:
-    """Rank objects by the first pose along the path whose full-size body overlaps them."""
+def path_footprint(
+    scenario: Scenario, path: Sequence[Pose], step: float = FOOTPRINT_STEP,
+    angle_step: float = FOOTPRINT_ANGLE,
+) -> tuple[list[Pose], BaseGeometry]:
+    """The full-size body swept along a robot path: the minimal collision planner's footprint.
+
+    Paper Sec. IV-A: the full-size robot moved through the path's waypoints.
+
+    Parameters
+    ----------
+    scenario
+        The scenario (its robot's size).
+    path
+        The robot path.
+    step, angle_step
+        How densely the body is placed along the path (cm, rad).
+
+    Returns
+    -------
+    tuple
+        The poses the body was placed at, and their union.
+    """
+    poses = densify(tuple(path), step, angle_step)
+    return poses, swept_body(poses, scenario.robot)
+
+
+def subgoals_along(
+    scenario: Scenario, state: WorldState, path: Sequence[Pose], step: float = FOOTPRINT_STEP,
+    angle_step: float = FOOTPRINT_ANGLE,
+) -> list[str]:
+    """The objects the full-size body swept along ``path`` overlaps, in order along it.
+
+    These are the push planner's sub-goals, in the order the minimal collision planner
+    clears them (Sec. IV-A, IV-C).
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    state
+        The world state.
+    path
+        The robot path.
+    step, angle_step
+        As in :func:`path_footprint`.
+
+    Returns
+    -------
+    list of str
+    """
+    poses, fp = path_footprint(scenario, path, step, angle_step)
+    return sorted(overlapping(scenario, state, fp), key=order_along(scenario, state, poses))
+
+
+def order_along(scenario: Scenario, state: WorldState, poses: list[Pose]) -> Callable[[str], float]:
+    """A sort key: the index of the first pose whose full-size body overlaps the object.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    state
+        The world state.
+    poses
+        The robot's poses along its path.
+
+    Returns
+    -------
+    callable
+        Object name → pose index (``inf`` for an object no pose overlaps).
+    """
     bodies = [shapely.Polygon(rectangle(p, scenario.robot.length, scenario.robot.width)) for p in poses]
     tree = shapely.STRtree(bodies)
     cache: dict[str, float] = {}

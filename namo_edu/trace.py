@@ -298,15 +298,35 @@ class SearchTrace:
         Returns
         -------
         list of int
-            Front first (see :func:`namo_edu.narration.queue_items` for the objects).
+            Front first; :meth:`queue_tasks_at` also gives each task's object and level.
         """
-        queue: list[int] = []
+        return [node for node, _, _ in self.queue_tasks_at(step)]
+
+    def queue_tasks_at(self, step: int) -> list[tuple[int, str, int]]:
+        """The BFS queue after the event at ``step``: (node, object, level) per task (Sec. IV-C).
+
+        Each task pushes ``object`` from the state after ``node``. Retries go where the
+        search put them (the front), new Level-k tasks to the back; a finished sub-goal
+        drops what still waits.
+
+        Parameters
+        ----------
+        step
+            An event index.
+
+        Returns
+        -------
+        list of (int, str, int)
+            Front first.
+        """
+        queue: list[tuple[int, str, int]] = []
         for ev in self.events[: step + 1]:
             if ev.kind == "queued":
                 pos = ev.data.get("position")
-                queue.insert(len(queue) if pos is None else int(pos), int(ev.data["node"]))
-            elif ev.kind == "expand" and int(ev.data["node"]) in queue:
-                queue.remove(int(ev.data["node"]))
+                task = (int(ev.data["node"]), str(ev.data["object"]), int(ev.data["level"]))
+                queue.insert(len(queue) if pos is None else int(pos), task)
+            elif ev.kind == "expand":
+                queue = [t for t in queue if t[0] != int(ev.data["node"])]
             elif ev.kind in ("subgoal", "placement", "subgoal_failed", "solved", "plan"):
                 queue.clear()  # the sub-goal's search is over: its waiting tasks are dropped
         return queue

@@ -31,16 +31,17 @@ import numpy as np
 import shapely
 
 from . import narration as nar
-from .geometry import overlapping, straight_path, swept_body
-from .model import AREA_EPS, NamoError, Pose, Push, PushOutcome, Scenario, WorldState, rectangle
+from .geometry import straight_path
+from .model import NamoError, Pose, Push, PushOutcome, Scenario
 from .placement import OverlapMaps
-from .planners import FOOTPRINT_ANGLE, FOOTPRINT_STEP, densify
+from .planners import FOOTPRINT_ANGLE, FOOTPRINT_STEP, path_footprint, subgoals_along
 from .trace import SearchTrace, TraceNode
 from .viz import COLOURS, OKABE_ITO, draw_footprint, draw_push, draw_robot, draw_world
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
+    from shapely.geometry.base import BaseGeometry
 
 #: Marker, colour and legend text of each node outcome (never colour alone).
 OUTCOME_STYLE: dict[str, tuple[str, str]] = {
@@ -52,6 +53,11 @@ OUTCOME_STYLE: dict[str, tuple[str, str]] = {
     "capped": ("s", OKABE_ITO["orange"]),
     "failed": ("D", OKABE_ITO["reddish_purple"]),
 }
+
+
+#: How densely the hand-off picture places the body along a path: 5 × coarser than the
+#: planner's footprint, plenty for a picture and the sub-goal order.
+HANDOFF_STEP = (FOOTPRINT_STEP * 5, FOOTPRINT_ANGLE * 5)
 
 
 class TraceViewError(NamoError):
@@ -117,9 +123,22 @@ def _figure(width: float, height: float, *, layout: Literal["constrained"] | Non
     return fig
 
 
-def _polygons(polys: Sequence[Sequence[Sequence[float]]]) -> shapely.MultiPolygon | shapely.Polygon:
-    parts = [shapely.Polygon(p) for p in polys if len(p) >= 3]
-    return parts[0] if len(parts) == 1 else shapely.MultiPolygon(parts)
+def region_geometry(trace: SearchTrace, region: int) -> BaseGeometry:
+    """A region of the trace (a footprint, a Level-k sweep) as one shapely geometry.
+
+    Parameters
+    ----------
+    trace
+        The trace.
+    region
+        An index into ``trace.regions`` (a node's ``region``).
+
+    Returns
+    -------
+    shapely geometry
+        The union of its polygons (empty for a region without any).
+    """
+    return shapely.union_all([shapely.Polygon(p) for p in trace.regions[region] if len(p) >= 3])
 
 
 def node_outcome(trace: SearchTrace, node: TraceNode) -> PushOutcome:
@@ -237,6 +256,36 @@ def _nodes_so_far(trace: SearchTrace, step: int) -> int:
         if n is not None and n > top:
             top = n
     return top + 1
+
+
+def tree_nodes(trace: SearchTrace, step: int, *, whole: bool = False) -> list[TraceNode]:
+    """The nodes of the sub-goal tree current at ``step``, root first, as far as it has grown.
+
+    Parameters
+    ----------
+    trace
+        The trace.
+    step
+        The cursor.
+    whole
+        All of the tree, also the nodes the search adds after ``step``.
+
+    Returns
+    -------
+    list of TraceNode
+        Empty between trees (see :func:`namo_edu.narration.current_node`).
+    """
+    node = nar.current_node(trace, step)
+    if node is None:
+        return []
+    root = _root_of(trace, node)
+    upto = len(trace.nodes) if whole else max(_nodes_so_far(trace, step), node.id + 1)
+    out = [root]
+    for n in trace.nodes[root.id + 1: upto]:
+        if n.status == "root":
+            break
+        out.append(n)
+    return out
 
 
 def draw_search_tree(
@@ -407,7 +456,7 @@ def draw_step_world(trace: SearchTrace, step: int, *, ax: Axes, node: int | None
         artists += draw_push(scene, trace.states[n.before], node_outcome(trace, n), ax=ax, labels=names)
     else:
         artists += draw_world(scene, trace.states[state], ax=ax, labels=names)
-    artists += draw_footprint(_polygons(trace.regions[root.region]), ax=ax)
+    artists += draw_footprint(region_geometry(trace, root.region), ax=ax)
     if n.region != root.region:  # a Level-k region: where the blocked object would go
         from matplotlib.patches import Polygon as Patch
         for poly in trace.regions[n.region]:
@@ -530,35 +579,6 @@ def shrink_step(area: float) -> int:
     return int(round(math.log(area) / math.log(0.9)))
 
 
-def ordered_overlaps(scene: Scenario, state: WorldState, path: Sequence[Pose]) -> list[str]:
-    """Objects the full-size body swept along ``path`` overlaps, in order along the path.
-
-    These become the push planner's sub-goals (Sec. IV-A, the hand-off).
-
-    Parameters
-    ----------
-    scene
-        The scenario.
-    state
-        The world state.
-    path
-        The robot path.
-
-    Returns
-    -------
-    list of str
-    """
-    poses = densify(tuple(path), FOOTPRINT_STEP * 5, FOOTPRINT_ANGLE * 5)
-    bodies = np.array([shapely.Polygon(rectangle(p, scene.robot.length, scene.robot.width)) for p in poses])
-    names = overlapping(scene, state, shapely.union_all(bodies))
-    first: dict[str, int] = {}
-    for nm in names:
-        poly = shapely.Polygon(scene.polygons(state)[scene.index(nm)])
-        hits = np.flatnonzero(shapely.area(shapely.intersection(bodies, poly)) > AREA_EPS)
-        first[nm] = int(hits[0]) if hits.size else len(poses)
-    return sorted(names, key=lambda nm: (first[nm], nm))
-
-
 def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, caption: str = "",
                width: float = 10.0, subgoals: Sequence[str] | None = None, legend: bool = True) -> Figure:
     """One rung of the shrink ladder and its two trees, or the hand-off to the push planner.
@@ -577,7 +597,8 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
     width
         Figure width in inches.
     subgoals
-        The hand-off's objects in order, if already computed (:func:`ordered_overlaps`).
+        The hand-off's objects in order, if already computed
+        (:func:`namo_edu.planners.subgoals_along`).
     legend
         Draw the legend (the explorer shows it as text instead: text is most of the cost
         of drawing a step).
@@ -617,10 +638,10 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
     start = trace.states[0]
     if handoff and att.get("path"):
         path = [Pose(*p) for p in att["path"]]
-        names = list(subgoals) if subgoals is not None else ordered_overlaps(scene, start, path)
+        names = list(subgoals) if subgoals is not None else subgoals_along(scene, start, path, *HANDOFF_STEP)
         draw_world(scene, start, ax=world_ax, highlight=names)
-        poses = densify(tuple(path), FOOTPRINT_STEP * 5, FOOTPRINT_ANGLE * 5)
-        draw_footprint(swept_body(poses, scene.robot), ax=world_ax, label="full-size body swept")
+        draw_footprint(path_footprint(scene, path, *HANDOFF_STEP)[1], ax=world_ax,
+                       label="full-size body swept")
         p = np.asarray(att["path"], dtype=float)
         world_ax.plot(p[:, 0], p[:, 1], color="black", lw=1.5, zorder=5)
         for k, nm in enumerate(names, 1):
@@ -838,12 +859,13 @@ __all__ = [
     "idbfs_figure",
     "idbfs_rounds",
     "node_outcome",
-    "ordered_overlaps",
     "placement_figure",
+    "region_geometry",
     "rrt_figure",
     "scene_of",
     "shrink_step",
     "step_state",
     "search_figure",
     "tree_layout",
+    "tree_nodes",
 ]

@@ -9,7 +9,6 @@ import math
 from pathlib import Path
 
 import pytest
-from explorer_traces import fig3_trace, fig4_trace, mincol_trace
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -17,21 +16,6 @@ from namo_edu import narration as nar
 from namo_edu.trace import SearchTrace, TraceEvent, TraceNode
 
 FIG4_HEADER = "IDBFS depth 2 · sample 3 · sub-goal o13"
-
-
-@pytest.fixture(scope="module")
-def fig4() -> SearchTrace:
-    return fig4_trace()
-
-
-@pytest.fixture(scope="module")
-def fig3() -> SearchTrace:
-    return fig3_trace()
-
-
-@pytest.fixture(scope="module")
-def mincol() -> SearchTrace:
-    return mincol_trace()
 
 
 def labels(trace: SearchTrace, step: int) -> list[str]:

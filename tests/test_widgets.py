@@ -19,7 +19,7 @@ from typing import Any
 
 import pytest
 import shapely
-from explorer_traces import MINCOL_OPTIONS, fig3_trace, fig4_trace, mincol_trace
+from explorer_traces import MINCOL_OPTIONS
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from PIL import Image
@@ -34,21 +34,6 @@ from namo_edu.widgets._base import SPEEDS
 
 PNG = b"\x89PNG\r\n\x1a\n"
 FIG4_D2 = "IDBFS depth 2 · sample 3 · sub-goal o13"
-
-
-@pytest.fixture(scope="module")
-def fig4() -> SearchTrace:
-    return fig4_trace()
-
-
-@pytest.fixture(scope="module")
-def fig3() -> SearchTrace:
-    return fig3_trace()
-
-
-@pytest.fixture(scope="module")
-def mincol() -> SearchTrace:
-    return mincol_trace()
 
 
 @pytest.fixture

@@ -5,8 +5,9 @@ from __future__ import annotations
 import ipywidgets as W
 
 from ..model import Pose
+from ..planners import subgoals_along
 from ..trace import SearchTrace
-from ..views import figure_png, ordered_overlaps, rrt_figure, scene_of, shrink_step
+from ..views import HANDOFF_STEP, figure_png, rrt_figure, scene_of, shrink_step
 from ._base import Explorer
 
 
@@ -82,7 +83,8 @@ class RRTExplorer(Explorer):
         i = self.steps_[self.cursor if k is None else k][0]
         if i not in self._subgoals:
             path = [Pose(*p) for p in self.trace.rrt[i].get("path") or []]
-            self._subgoals[i] = ordered_overlaps(self.scene, self.trace.states[0], path) if path else []
+            self._subgoals[i] = (subgoals_along(self.scene, self.trace.states[0], path, *HANDOFF_STEP)
+                                 if path else [])
         return self._subgoals[i]
 
     def render(self, k: int, caption: bool = False) -> bytes:

@@ -12,7 +12,7 @@ import ipywidgets as W
 from .. import narration as nar
 from ..model import Push, PushOutcome, WorldState
 from ..trace import SearchTrace, TraceNode
-from ..views import figure_png, scene_of, search_figure
+from ..views import figure_png, scene_of, search_figure, tree_nodes
 from ._base import Explorer
 
 SimulateFn = Callable[[WorldState, Push, Any], PushOutcome]
@@ -40,7 +40,7 @@ def _searched(trace: SearchTrace, k: int) -> bool:
 
 def _outcome_words(status: str, blocking: str | None) -> str:
     """``"blocked by o14"``, ``"cleared (touched o12 on the way)"``, ``"infeasible"``, …"""
-    who = "a wall or a fixed object" if blocking == "wall" else blocking
+    who = nar.blocker_words(blocking)
     if status == "blocked":
         return f"blocked by {who}"
     if blocking:
@@ -101,6 +101,7 @@ class SearchTreeExplorer(Explorer):
         if not self.steps_:
             raise ValueError("trace: it has no events to step through")
         self._index = {ev: i for i, ev in enumerate(self.steps_)}
+        self._infos: dict[int, nar.StepInfo] = {}
         self.selected: int | None = None
         self._simulate_fn = simulate_fn
         marks = [(self._index[m.step], m.symbol, m.label) for m in nar.timeline(trace)
@@ -181,7 +182,10 @@ class SearchTreeExplorer(Explorer):
         -------
         namo_edu.narration.StepInfo
         """
-        return nar.step_info(self.trace, self.event_index(k))
+        ev = self.event_index(k)
+        if ev not in self._infos:  # header, narration and queue all read it: compute once
+            self._infos[ev] = nar.step_info(self.trace, ev)
+        return self._infos[ev]
 
     @property
     def node(self) -> TraceNode | None:
@@ -234,20 +238,7 @@ class SearchTreeExplorer(Explorer):
 
     def _tree_nodes(self, whole: bool = False) -> list[TraceNode]:
         """The nodes of the tree shown, as far as the search has grown it (or all of it)."""
-        cur = nar.current_node(self.trace, self.event_index())
-        if cur is None:
-            return []
-        root = cur
-        while root.parent is not None:
-            root = self.trace.nodes[root.parent]
-        ev = self.event_index()
-        upto = max((e.node for e in self.trace.events[: ev + 1] if e.node is not None), default=-1)
-        out = [root]
-        for n in self.trace.nodes[root.id + 1: None if whole else upto + 1]:
-            if n.status == "root":
-                break
-            out.append(n)
-        return out
+        return tree_nodes(self.trace, self.event_index(), whole=whole)
 
     def _update_picker(self) -> None:
         opts = [("(the step's node)", -1)] + [(nar.node_label(n), n.id) for n in self._tree_nodes()]
@@ -332,7 +323,7 @@ class SearchTreeExplorer(Explorer):
             return False
         n = self.trace.nodes[int(self.trace.events[self.event_index(k)].data["node"])]
         right = guess == n.blocking
-        who = "a wall or a fixed object" if n.blocking == "wall" else n.blocking
+        who = nar.blocker_words(n.blocking)
         verdict = "Right" if right else f"Not quite: you said {guess}"
         self.goto(k)
         self.feedback.value = html.escape(f"{verdict}. {n.object} at {nar.deg(n.angle)} was "
@@ -365,27 +356,23 @@ class SearchTreeExplorer(Explorer):
         """
         import shapely
 
-        from ..views import _figure, step_state
+        from ..views import _figure, region_geometry, step_state
         from ..viz import draw_push, draw_world
 
         ev = self.event_index()
         start, node, pushing = step_state(self.trace, ev, self.selected)
-        task_nodes: list[TraceNode] = []
+        # A push of the planner's from this start: the push shown, or the task's first one.
+        task: TraceNode | None = None
         if node is not None:
-            if pushing:
-                task_nodes = [node]
-            else:
-                task_nodes = [n for n in self.trace.nodes[node.id + 1:] if n.parent == node.id][:1]
+            task = node if pushing else next(iter(self.trace.children(node.id)), None)
         state = self.trace.states[start]
         region = None
         why = "there is no region to clear at this step"
-        if task_nodes:
-            t = task_nodes[0]
-            polys = [shapely.Polygon(p) for p in self.trace.regions[t.region] if len(p) >= 3]
-            region = shapely.union_all(polys) if polys else None
+        if task is not None:
+            region = region_geometry(self.trace, task.region)
             why = f"{obj} is not on the region to clear"
             body = shapely.Polygon(self.scene.obstacle(obj).placed(state.poses[self.scene.index(obj)]))
-            if region is not None and not region.intersects(body):
+            if region.is_empty or not region.intersects(body):
                 region = None
         try:
             out = self._simulator()(state, Push(obj, angle), region)

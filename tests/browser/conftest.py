@@ -28,7 +28,7 @@ import sys
 import time
 import urllib.error
 import urllib.request
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Any
 
@@ -201,3 +201,29 @@ def lab_server(nb_dir: Path) -> Iterator[str]:
         yield f"http://127.0.0.1:{port}"
     finally:
         _stop(proc, log)
+
+
+@pytest.fixture
+def serve_folder(tmp_path: Path) -> Iterator[Callable[[Path], str]]:
+    """A function that serves a folder with ``python -m http.server`` on 127.0.0.1; returns its URL.
+
+    Every server it starts is stopped when the test ends.
+    """
+    servers: list[tuple[subprocess.Popen[bytes], IO[str]]] = []
+
+    def serve(folder: Path) -> str:
+        port = _free_port()
+        log_path = tmp_path / f"http-{port}.log"
+        log = open(log_path, "w")  # noqa: SIM115 (closed by _stop at teardown)
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "http.server", str(port), "--bind", "127.0.0.1",
+             "--directory", str(folder)], stdout=log, stderr=subprocess.STDOUT)
+        servers.append((proc, log))
+        _wait_http(f"http://127.0.0.1:{port}/", proc, log_path)
+        return f"http://127.0.0.1:{port}"
+
+    try:
+        yield serve
+    finally:
+        for proc, log in servers:
+            _stop(proc, log)

@@ -1,7 +1,7 @@
 """The built documentation site in a real browser: the Level 2 tutorial page shows its figures.
 
 The site is built once per test session (``tests/docs_build.py``, shared with
-``tests/test_docs.py``), served by ``python -m http.server`` on 127.0.0.1 at a free port, and
+``tests/test_docs.py``), served by ``python -m http.server`` on 127.0.0.1 (``serve_folder``), and
 opened in chromium (pytest-playwright's ``page``, launched by ``conftest.py``). Requests to
 any other host are refused, so the page is checked as an offline reader sees it. The
 screenshot goes to ``test-artifacts/docs_level2.png`` (``NAMO_EDU_SHOT_DIR`` overrides).
@@ -11,13 +11,9 @@ from __future__ import annotations
 
 import importlib.util
 import os
-import socket
-import subprocess
 import sys
-import time
 import types
-import urllib.error
-import urllib.request
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -45,62 +41,29 @@ def _docs_build() -> types.ModuleType:
     return module
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-def _wait_http(url: str, proc: subprocess.Popen[bytes], timeout: float = 30.0) -> None:
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        if proc.poll() is not None:
-            raise RuntimeError(f"http.server exited with {proc.returncode}")
-        try:
-            with urllib.request.urlopen(url, timeout=2):
-                return
-        except (urllib.error.URLError, OSError):
-            time.sleep(0.2)
-    raise TimeoutError(url)
-
-
-def test_level2_tutorial_page_shows_its_images(page: Page, tmp_path_factory: pytest.TempPathFactory) -> None:
+def test_level2_tutorial_page_shows_its_images(page: Page, tmp_path_factory: pytest.TempPathFactory,
+                                               serve_folder: Callable[[Path], str]) -> None:
     if not NOTEBOOK.exists():
         pytest.skip("notebooks/04_level2_search.ipynb does not exist yet: no tutorial page to open")
     site = _docs_build().session_site(tmp_path_factory)
     # Warnings fail tests/test_docs.py; here only the page matters.
     assert (site.html / PAGE).is_file(), site.output[-6000:]
-    port = _free_port()
-    base = f"http://127.0.0.1:{port}"
-    server = subprocess.Popen(
-        [sys.executable, "-m", "http.server", str(port), "--bind", "127.0.0.1",
-         "--directory", str(site.html)],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-    )
-    try:
-        _wait_http(base + "/index.html", server)
+    base = serve_folder(site.html)
 
-        def local_only(route: Route) -> None:
-            if route.request.url.startswith(base + "/"):
-                route.continue_()
-            else:
-                route.abort()
+    def local_only(route: Route) -> None:
+        if route.request.url.startswith(base + "/"):
+            route.continue_()
+        else:
+            route.abort()
 
-        page.route("**/*", local_only)
-        page.goto(f"{base}/{PAGE}", wait_until="load")
-        main = "article[role=main] img"
-        page.wait_for_function(
-            "sel => Array.from(document.querySelectorAll(sel)).every(img => img.complete)", arg=main)
-        images = page.eval_on_selector_all(main, "imgs => imgs.map(img => [img.src, img.naturalWidth])")
-        assert images, f"{PAGE} shows no image in its main content"
-        broken = [src for src, width in images if width <= 0]
-        assert not broken, f"images that did not load: {broken}"
-        SHOTS.mkdir(parents=True, exist_ok=True)
-        page.screenshot(path=str(SHOTS / "docs_level2.png"), full_page=True)
-    finally:
-        server.terminate()
-        try:
-            server.wait(10)
-        except subprocess.TimeoutExpired:
-            server.kill()
-            server.wait()
+    page.route("**/*", local_only)
+    page.goto(f"{base}/{PAGE}", wait_until="load")
+    main = "article[role=main] img"
+    page.wait_for_function(
+        "sel => Array.from(document.querySelectorAll(sel)).every(img => img.complete)", arg=main)
+    images = page.eval_on_selector_all(main, "imgs => imgs.map(img => [img.src, img.naturalWidth])")
+    assert images, f"{PAGE} shows no image in its main content"
+    broken = [src for src, width in images if width <= 0]
+    assert not broken, f"images that did not load: {broken}"
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SHOTS / "docs_level2.png"), full_page=True)
