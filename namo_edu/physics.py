@@ -116,6 +116,12 @@ class PhysicsSettings:
         Settling goes on while a contact is deeper than this (cm).
     moved_tolerance
         An object counts as moved beyond this (cm, rad).
+    contact
+        Reading ``contact rule`` (design §1.1): ``"chain"``, a push goes on through
+        object–object contacts and stops by rule (1) only at a wall or an object that cannot
+        be pushed; ``"stop"``, it also ends when the pushed object first touches another
+        object, and that object is the blocking object — one reading of Sec. IV-B, "we
+        detect any object O_j that blocks the motion of o13".
     """
 
     dt: float = 1.0 / 60.0
@@ -134,6 +140,7 @@ class PhysicsSettings:
     collision_bias: float = 0.3**60  # 70 % of any overlap is pushed out per 1/60 s
     max_penetration: float = 0.0025  # settle until no contact is deeper than this
     moved_tolerance: float = 1e-3  # an object counts as moved beyond this (cm, rad)
+    contact: str = "chain"
 
 
 class World:

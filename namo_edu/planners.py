@@ -24,7 +24,7 @@ import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import shapely
@@ -46,6 +46,9 @@ from .placement import overlap_maps, sample_placements
 from .push_search import Budget, BudgetExhausted, PlannedPush, PushSearch, SearchSettings
 from .rrt import CollisionFn, ShrinkAttempt, Tree, plan_path, shrink_scales, shrinking_rrt
 from .trace import SearchTrace
+
+if TYPE_CHECKING:  # the planning layer loads pymunk only through the world module
+    from .physics import PhysicsSettings
 
 #: The planners :func:`plan` knows (design §2.5).
 PLANNERS = ("rrt", "straight", "mincol")
@@ -128,7 +131,8 @@ class PlanResult:
 
 def plan(
     scenario: Scenario, planner: str = "straight", seed: int = 0,
-    settings: SearchSettings | None = None, **options: Any,
+    settings: SearchSettings | None = None, *, physics: PhysicsSettings | None = None,
+    **options: Any,
 ) -> PlanResult:
     """Plan with one of :data:`PLANNERS` (same seed, same plan and trace).
 
@@ -143,6 +147,9 @@ def plan(
     settings
         Search settings; the paper's (:class:`~namo_edu.push_search.SearchSettings`
         defaults) if None.
+    physics
+        Simulation settings of the pushes (e.g. the ``contact`` reading, design §1.1);
+        :class:`~namo_edu.physics.PhysicsSettings` defaults if None.
     **options
         Fields of :class:`~namo_edu.push_search.SearchSettings` that replace those of
         ``settings``, e.g. ``max_level=1``.
@@ -174,14 +181,14 @@ def plan(
             raise PlanError("plan", unknown[0], "is not a search setting (see SearchSettings)")
         settings = SearchSettings(**{**_settings_dict(settings), **options})
     settings.check()
-    fn: Callable[[Scenario, int, SearchSettings], PlanResult] | None = {
+    fn: Callable[[Scenario, int, SearchSettings, PhysicsSettings | None], PlanResult] | None = {
         "straight": plan_straight,
         "rrt": plan_rrt,
         "mincol": plan_mincol,
     }.get(planner)
     if fn is None:
         raise PlanError("plan", "planner", f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})")
-    return fn(scenario, seed, settings)
+    return fn(scenario, seed, settings, physics)
 
 
 def _settings_dict(s: SearchSettings) -> dict[str, Any]:
@@ -189,20 +196,22 @@ def _settings_dict(s: SearchSettings) -> dict[str, Any]:
 
 
 def _push_planning(
-    scenario: Scenario, planner: str, seed: int, settings: SearchSettings
+    scenario: Scenario, planner: str, seed: int, settings: SearchSettings, physics: PhysicsSettings | None,
 ) -> tuple[np.random.Generator, SearchTrace, Budget, PushSearch, WorldState]:
     """What a push planner's run needs: its rng, trace, budget, search (on a live world)."""
     from .physics import World
 
     trace = SearchTrace(scenario.name, planner, scene=scenario)
     budget = Budget(settings.time_limit, settings.max_pushes)
-    search = PushSearch(scenario, World(scenario).simulate_push, settings, trace, budget)
+    search = PushSearch(scenario, World(scenario, physics).simulate_push, settings, trace, budget)
     start = scenario.initial_state()
     trace.state_id(start)
     return np.random.default_rng(seed), trace, budget, search, start
 
 
-def plan_straight(scenario: Scenario, seed: int, settings: SearchSettings) -> PlanResult:
+def plan_straight(
+    scenario: Scenario, seed: int, settings: SearchSettings, physics: PhysicsSettings | None = None,
+) -> PlanResult:
     """The straight-line push planner (Sec. IV-A, IV-C).
 
     An outer loop over the IDBFS depth 0 … L_max; at each depth, ``settings.samples``
@@ -227,7 +236,7 @@ def plan_straight(scenario: Scenario, seed: int, settings: SearchSettings) -> Pl
     PlanResult
         With the cleared :class:`Corridor` and its two ends as ``robot_path`` on success.
     """
-    rng, trace, budget, search, start = _push_planning(scenario, "straight", seed, settings)
+    rng, trace, budget, search, start = _push_planning(scenario, "straight", seed, settings, physics)
     maps = overlap_maps(scenario, start)
     path = scenario.path
     reason = f"no plan up to IDBFS depth {settings.max_level} with {settings.samples} samples per depth"
@@ -335,7 +344,9 @@ def _tree_dict(tree: Tree, limit: int = 4000) -> dict[str, Any]:
     return {"q": np.round(tree.q[:n], 5).tolist(), "parent": tree.parent[:n].tolist()}
 
 
-def plan_rrt(scenario: Scenario, seed: int, settings: SearchSettings) -> PlanResult:
+def plan_rrt(
+    scenario: Scenario, seed: int, settings: SearchSettings, physics: PhysicsSettings | None = None,
+) -> PlanResult:
     """The collision-free baseline: RRT-Connect with the full-size body, no pushes (Sec. V).
 
     It gets the whole time limit, and a path is accepted only if the body is free along it
@@ -417,7 +428,9 @@ def densify(path: tuple[Pose, ...], step: float, angle_step: float) -> list[Pose
     return out
 
 
-def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> PlanResult:
+def plan_mincol(
+    scenario: Scenario, seed: int, settings: SearchSettings, physics: PhysicsSettings | None = None,
+) -> PlanResult:
     """The minimal collision push planner (Sec. IV-A, IV-C).
 
     IDBFS over depth 0 … L_max; at each depth, ``settings.samples`` candidate paths, each
@@ -446,7 +459,7 @@ def plan_mincol(scenario: Scenario, seed: int, settings: SearchSettings) -> Plan
         With the ``robot_path`` the shrunk body found and the pushes that clear its
         full-size footprint on success; ``stats["shrink_steps"]`` counts the shrink steps.
     """
-    rng, trace, budget, search, start = _push_planning(scenario, "mincol", seed, settings)
+    rng, trace, budget, search, start = _push_planning(scenario, "mincol", seed, settings, physics)
     # Objects under the full-size body at the start or the goal are part of the footprint
     # whatever the path (design §2.5): the shrunk body's RRT does not avoid them.
     ends = shapely.union_all([shapely.Polygon(rectangle(p, scenario.robot.length, scenario.robot.width))

@@ -51,6 +51,15 @@ class SearchOptionError(NamoError):
     """
 
 
+#: The values of the search's reading switches (design §1.1), today's first.
+READING_VALUES: dict[str, tuple[str, ...]] = {
+    "endpoints": ("fixed", "sampled"),
+    "corridor": ("path", "body"),
+    "start_goal": ("free", "room"),
+    "footprint": ("swept", "waypoints"),
+}
+
+
 @dataclass(frozen=True, slots=True)
 class SearchSettings:
     """The search's parameters; defaults are the paper's (Sec. V).
@@ -79,7 +88,9 @@ class SearchSettings:
     max_pushes
         Simulated pushes for one planner run.
     push_distance
-        The distance cap of one push (cm), termination rule (3).
+        The distance cap of one push (cm), termination rule (3); None: no cap, so a push
+        ends by rules (1) and (2) only (the paper's text has no cap; reading ``push cap``,
+        design §1.1).
     rrt_iterations
         RRT-Connect iterations per attempt of the shrinking loop.
     rrt_attempt_time
@@ -94,6 +105,25 @@ class SearchSettings:
         Run the shrinking loop (False: full-size RRT-Connect only, ablation ``no-shrink``).
     idbfs
         Deepen from depth 0 to L_max (False: search depth L_max only, ablation ``no-idbfs``).
+    endpoints
+        Reading ``endpoints`` (design §1.1) for ``rrt`` and ``mincol``: ``"fixed"``, the
+        scenario's start and goal; ``"sampled"``, each footprint sample draws its own start
+        in the first 2 cm and goal in the last 2 cm of x, any y and θ — Sec. III: "The start
+        and goal position are sampled … only valid if … the rigid body (for the minimal
+        collision planner) fits within the rectangle".
+    corridor
+        Reading ``corridor``: ``"path"``, the straight path is the paper's 1.5 cm wide
+        rectangle ("path … width of 1.5 cm", Sec. V); ``"body"``, it is as wide as the
+        robot (2.25 cm), so a straight-line plan is judged as a robot that must fit.
+    start_goal
+        Reading ``start/goal`` for sampled endpoints: ``"room"``, any pose whose body fits
+        in the room ("only valid if … the rigid body … fits within the rectangle");
+        ``"free"``, a pose whose full-size body overlaps no object where one exists.
+    footprint
+        Reading ``mincol footprint``: ``"swept"``, the full-size body along the densified
+        path; ``"waypoints"``, the body at the RRT path's own waypoints only ("Samples of
+        the discrete start to goal waypoints of the rigid body are inputted as the goal
+        configuration in the push planner", Sec. IV-A).
     """
 
     max_level: int = 3
@@ -102,7 +132,7 @@ class SearchSettings:
     pushes_per_object: int | None = None
     time_limit: float = 120.0
     max_pushes: int = 500_000
-    push_distance: float = 10.0
+    push_distance: float | None = 10.0
     rrt_iterations: int = 1500
     rrt_attempt_time: float = 30.0  # a safety net: attempts end by iterations, so seeds replay
     rrt_step: float = 1.0
@@ -110,6 +140,10 @@ class SearchSettings:
     shortcut: int = 200
     shrink: bool = True
     idbfs: bool = True
+    endpoints: str = "fixed"
+    corridor: str = "path"
+    start_goal: str = "free"
+    footprint: str = "swept"
 
     def depths(self) -> range:
         """The IDBFS depth limits to search, in order (Sec. IV-C).
@@ -157,8 +191,14 @@ class SearchSettings:
         if self.pushes_per_object is not None and self.pushes_per_object < 1:
             raise SearchOptionError(source, "pushes_per_object",
                                     f"must be ≥ 1, got {self.pushes_per_object}")
+        for name, allowed in READING_VALUES.items():
+            if getattr(self, name) not in allowed:
+                raise SearchOptionError(source, name, f"must be one of {', '.join(allowed)}, "
+                                        f"got {getattr(self, name)!r}")
         for name in ("time_limit", "push_distance", "rrt_attempt_time", "rrt_step", "rrt_resolution"):
             v = getattr(self, name)
+            if v is None and name == "push_distance":
+                continue
             if not (v > 0 and math.isfinite(v)):
                 raise SearchOptionError(source, name, f"must be positive and finite, got {v!r}")
         if self.max_pushes < 1:

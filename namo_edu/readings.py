@@ -1,0 +1,169 @@
+"""Readings of the paper's open points, as named switches (design §1.1).
+
+The paper leaves several choices open that decide whether its Table I holds: how a push
+treats object–object contacts, how "near evenly distributed" objects are laid out, how wide
+the straight path is judged, where the start and goal lie, whether a push has a distance
+cap, what the minimal collision planner's footprint is. A :class:`Reading` names one choice
+for each; it turns into the settings the planners, the physics and the room generator take.
+
+>>> r = Reading("stop", contact="stop")
+>>> r.physics().contact, r.search().corridor, r.changes()
+('stop', 'path', {'contact': 'stop'})
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from .model import NamoError
+from .push_search import READING_VALUES, SearchSettings
+
+if TYPE_CHECKING:
+    from .model import Scenario
+    from .physics import PhysicsSettings
+
+#: Values of every switch, the package's original choice first (design §1.1).
+SWITCHES: dict[str, tuple[str, ...]] = {
+    "endpoints": READING_VALUES["endpoints"],
+    "contact": ("chain", "stop"),
+    "layout": ("grid", "scatter", "jittered"),
+    "corridor": READING_VALUES["corridor"],
+    "start_goal": READING_VALUES["start_goal"],
+    "footprint": READING_VALUES["footprint"],
+}
+
+
+class ReadingError(NamoError):
+    """A reading with an unknown switch or value.
+
+    Takes the arguments of :class:`~namo_edu.model.NamoError`.
+    """
+
+
+@dataclass(frozen=True, slots=True)
+class Reading:
+    """One reading of the paper's open points: a value for every switch of design §1.1.
+
+    Parameters
+    ----------
+    name
+        A short name for tables and folders (``"default"``, ``"contact=stop"``).
+    endpoints
+        ``"fixed"`` or ``"sampled"`` (:attr:`SearchSettings.endpoints`).
+    contact
+        ``"chain"`` or ``"stop"`` (:attr:`PhysicsSettings.contact`).
+    layout
+        ``"grid"``, ``"scatter"`` or ``"jittered"`` (:func:`~namo_edu.scenarios.paper_room`).
+    jitter
+        The jittered grid's amplitude, 0 (aligned) … 1 (a square may go anywhere in its
+        cell); only for ``layout="jittered"``.
+    corridor
+        ``"path"`` or ``"body"`` (:attr:`SearchSettings.corridor`).
+    start_goal
+        ``"free"`` or ``"room"`` (:attr:`SearchSettings.start_goal`, and the room's own
+        start and goal).
+    push_cap
+        The distance cap of a push (cm), or None for none (:attr:`SearchSettings.push_distance`).
+    footprint
+        ``"swept"`` or ``"waypoints"`` (:attr:`SearchSettings.footprint`).
+
+    Raises
+    ------
+    ReadingError
+        For a value a switch does not have.
+    """
+
+    name: str = "default"
+    endpoints: str = "fixed"
+    contact: str = "chain"
+    layout: str = "grid"
+    jitter: float = 0.5
+    corridor: str = "path"
+    start_goal: str = "free"
+    push_cap: float | None = 10.0
+    footprint: str = "swept"
+
+    def __post_init__(self) -> None:
+        for key, allowed in SWITCHES.items():
+            if getattr(self, key) not in allowed:
+                raise ReadingError(f"reading {self.name!r}", key,
+                                   f"must be one of {', '.join(allowed)}, got {getattr(self, key)!r}")
+        if not (isinstance(self.jitter, int | float) and 0.0 <= self.jitter <= 1.0):
+            raise ReadingError(f"reading {self.name!r}", "jitter", f"must be in [0, 1], got {self.jitter!r}")
+        cap = self.push_cap
+        if cap is not None and not (isinstance(cap, int | float) and cap > 0 and math.isfinite(cap)):
+            raise ReadingError(f"reading {self.name!r}", "push_cap",
+                               f"must be a positive distance (cm) or None, got {cap!r}")
+
+    def search(self, base: SearchSettings | None = None) -> SearchSettings:
+        """The search settings of this reading, the other fields from ``base``.
+
+        Parameters
+        ----------
+        base
+            The other settings; the paper's if None.
+
+        Returns
+        -------
+        SearchSettings
+        """
+        return dataclasses.replace(
+            base or SearchSettings(), endpoints=self.endpoints, corridor=self.corridor,
+            start_goal=self.start_goal, footprint=self.footprint, push_distance=self.push_cap,
+        )
+
+    def physics(self) -> PhysicsSettings:
+        """The simulation settings of this reading (its contact rule and push cap).
+
+        Returns
+        -------
+        PhysicsSettings
+        """
+        from .physics import PhysicsSettings
+
+        return PhysicsSettings(contact=self.contact, max_distance=self.push_cap)
+
+    def room(self, clutter: float, seed: int) -> Scenario:
+        """The paper room of this reading's layout, jitter and start/goal rule.
+
+        Parameters
+        ----------
+        clutter
+            Object area / room area.
+        seed
+            Seeds the room.
+
+        Returns
+        -------
+        Scenario
+        """
+        from .scenarios import paper_room
+
+        return paper_room(clutter, seed, layout=self.layout,  # type: ignore[arg-type]
+                          jitter=self.jitter if self.layout == "jittered" else None,
+                          start_goal=self.start_goal)
+
+    def as_dict(self) -> dict[str, Any]:
+        """Every switch and its value, plain JSON data (recorded in plan files and rows).
+
+        Returns
+        -------
+        dict
+        """
+        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "name"}
+        if self.layout != "jittered":
+            del d["jitter"]
+        return d
+
+    def changes(self) -> dict[str, Any]:
+        """The switches whose value differs from the package's original reading.
+
+        Returns
+        -------
+        dict
+        """
+        base = Reading().as_dict()
+        return {k: v for k, v in self.as_dict().items() if base.get(k) != v}
