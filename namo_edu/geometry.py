@@ -24,7 +24,18 @@ from numpy.typing import NDArray
 from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
-from .model import AREA_EPS, PathSpec, Point, Pose, RobotSpec, Room, Scenario, WorldState, rectangle
+from .model import (
+    AREA_EPS,
+    PathSpec,
+    Point,
+    Pose,
+    RobotSpec,
+    Room,
+    Scenario,
+    WorldState,
+    polygon_signed_area,
+    rectangle,
+)
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -451,6 +462,14 @@ class CollisionChecker:
         Names of objects to leave out (e.g. those under the start or goal body).
     tol
         Penetration (cm) below which a contact is a touch, not a collision.
+    field_step
+        Grid spacing (cm) of a **clearance field**, the broad phase for checkers that
+        answer many calls (RRT-Connect's): the signed distance from each grid node to the
+        nearest object, built once, on the first call. A pose is then settled by the field
+        alone where the body — covered by a few disks along its length — is clear of every
+        object with a margin, or where a point of it lies deep inside one; only the poses
+        in between get the separating-axis test, against the objects near them. The
+        answers are the same as without the field. None: no field (one-off checks).
 
     Examples
     --------
@@ -462,7 +481,8 @@ class CollisionChecker:
     """
 
     def __init__(
-        self, scenario: Scenario, state: WorldState, *, ignore: Iterable[str] = (), tol: float = 1e-9
+        self, scenario: Scenario, state: WorldState, *, ignore: Iterable[str] = (), tol: float = 1e-9,
+        field_step: float | None = None,
     ) -> None:
         skip = set(ignore)
         polys = [
@@ -490,6 +510,9 @@ class CollisionChecker:
         self._nmax = np.where(zero, np.inf, proj.max(axis=2))
         self._center = verts.mean(axis=1)
         self._radius = np.linalg.norm(verts - self._center[:, None, :], axis=-1).max(axis=1)
+        self._polys = polys
+        self._field_step = field_step
+        self._field: ClearanceField | None = None
 
     def collides(self, poses: FloatArray, length: float, width: float) -> BoolArray:
         """``poses`` (N, 3) → (N,) booleans: the rectangle collides with an object or a wall.
@@ -513,6 +536,79 @@ class CollisionChecker:
         """
         q = np.asarray(poses, dtype=float).reshape(-1, 3)
         hl, hw = 0.5 * length, 0.5 * width
+        if self._field_step is None:
+            return self._exact(q, hl, hw)
+        if self._field is None:
+            self._field = ClearanceField(self._polys, self.room, self._field_step)
+        hit, todo = self._field.classify(q, hl, hw, self.tol)
+        if todo.size:
+            hit[todo] = self._exact(q[todo], hl, hw)
+        return hit
+
+    def first_hit(self, poses: FloatArray, length: float, width: float, group: int = 1) -> int:
+        """The first group of poses in which the rectangle collides, or −1 — RRT-Connect's edge check.
+
+        ``poses`` are the checked poses of consecutive edges, ``group`` per edge (a last,
+        shorter edge may follow). The poses are checked in growing chunks, stopping at the
+        first chunk with a collision; with a clearance field, a pose the field cannot settle
+        gets the exact test only if it comes before the first edge the field already knows
+        collides. Same answer as :meth:`collides` on every pose.
+
+        Parameters
+        ----------
+        poses
+            ``(N, 3)`` poses, in the order the robot reaches them.
+        length, width
+            The rectangle (cm).
+        group
+            Poses per edge.
+
+        Returns
+        -------
+        int
+            The index of the first edge (``pose index // group``) with a colliding pose, or
+            −1 when every pose is free.
+
+        Examples
+        --------
+        >>> from namo_edu import scenarios
+        >>> scene = scenarios.fig3_scene()
+        >>> checker = CollisionChecker(scene, scene.initial_state(), field_step=0.05)
+        >>> line = np.array([[x, 4.0, 0.0] for x in np.arange(1.0, 9.0, 0.1)])
+        >>> first = int(np.argmax(checker.collides(line, 1.0, 1.0)))
+        >>> checker.first_hit(line, 1.0, 1.0, group=10), first // 10
+        (3, 3)
+        """
+        q = np.asarray(poses, dtype=float).reshape(-1, 3)
+        hl, hw = 0.5 * length, 0.5 * width
+        n, i, chunk = len(q), 0, 2 * group
+        if self._field_step is not None and self._field is None:
+            self._field = ClearanceField(self._polys, self.room, self._field_step)
+        while i < n:
+            j = min(n, i + chunk)
+            part = q[i:j]
+            if self._field is None or self._verts.shape[0] == 0:
+                h = self._exact(part, hl, hw)
+                if h.any():
+                    return (i + int(np.argmax(h))) // group
+            else:
+                deep, todo = self._field.classify(part, hl, hw, self.tol)
+                first = -1
+                if deep.any():
+                    first = (i + int(deep.argmax())) // group
+                    if todo.size:
+                        todo = todo[(i + todo) // group < first]
+                if todo.size:
+                    h = self._exact(part[todo], hl, hw)
+                    if h.any():
+                        return (i + int(todo[int(h.argmax())])) // group
+                if first >= 0:
+                    return first
+            i, chunk = j, 2 * chunk
+        return -1
+
+    def _exact(self, q: FloatArray, hl: float, hw: float) -> BoolArray:
+        """The walls and the separating-axis test, for every pose of ``q``."""
         c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
         ex = hl * np.abs(c) + hw * np.abs(s)
         ey = hl * np.abs(s) + hw * np.abs(c)
@@ -522,14 +618,20 @@ class CollisionChecker:
         hit |= (q[:, 1] - ey < y0 - tol) | (q[:, 1] + ey > y1 + tol)
         if self._verts.shape[0] == 0:
             return hit
+        return hit | self._sat(q, c, s, hl, hw)
+
+    def _sat(self, q: FloatArray, c: FloatArray, s: FloatArray, hl: float, hw: float) -> BoolArray:
+        """The separating-axis test of the rectangles at ``q`` against the objects near them."""
+        tol = self.tol
         xy = q[:, :2]
         # Broad phase: bounding circles.
         dx = xy[:, 0:1] - self._center[None, :, 0]
         dy = xy[:, 1:2] - self._center[None, :, 1]
         reach = self._radius[None, :] + math.hypot(hl, hw) + tol
         near = dx * dx + dy * dy < reach * reach
+        collide = np.zeros(q.shape[0], dtype=bool)
         if not near.any():
-            return hit
+            return collide
         n_idx, m_idx = np.nonzero(near)
         ca, sa = c[n_idx, None], s[n_idx, None]
         verts = self._verts[m_idx]  # (P, k, 2)
@@ -547,7 +649,195 @@ class CollisionChecker:
         ext = hl * np.abs(nx * ca + ny * sa) + hw * np.abs(ny * ca - nx * sa)
         sep |= ((centre_proj - ext >= self._nmax[m_idx] - tol)
                 | (centre_proj + ext <= self._nmin[m_idx] + tol)).any(axis=1)
-        collide = np.zeros(q.shape[0], dtype=bool)
         collide[n_idx[~sep]] = True
-        hit |= collide
-        return hit
+        return collide
+
+
+DISK_SPACING = 0.75  # cm between the centres of the disks that cover a body (free test)
+EDGE_SPACING = 0.5  # cm between the points of a body's edge read for deep contacts
+
+
+class ClearanceField:
+    """Signed distance from the nodes of a grid to the nearest of some convex polygons.
+
+    Negative inside a polygon (minus the depth), positive outside, capped at ``cap``. The
+    broad phase of :class:`CollisionChecker`: the distance is 1-Lipschitz, so a point's
+    true clearance differs from its nearest node's by at most ``step/√2``, the margin every
+    decision keeps.
+
+    Parameters
+    ----------
+    polygons
+        Convex polygons as ``(k, 2)`` vertex arrays, either orientation.
+    room
+        ``(xmin, ymin, xmax, ymax)``; the grid covers it with ``pad`` to spare.
+    step
+        Grid spacing (cm).
+    cap
+        Distances beyond this (cm) are stored as ``cap``: the disks that cover a body are
+        at most ``DISK_SPACING/√2`` wide, so larger clearances never change an answer.
+    pad
+        How far (cm) the grid reaches beyond the room; bodies larger than ``pad − 1`` from
+        their centre to a corner are left to the exact test.
+
+    Examples
+    --------
+    >>> square = np.array([[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]])
+    >>> f = ClearanceField([square], (0.0, 0.0, 4.0, 4.0), 0.05)
+    >>> [round(float(f.at(np.array([[x, 1.5]]))[0]), 2) for x in (1.5, 2.75, 3.5)]
+    [-0.5, 0.75, 0.5]
+    """
+
+    def __init__(
+        self, polygons: Sequence[FloatArray], room: Room, step: float, cap: float = 1.0, pad: float = 5.0,
+    ) -> None:
+        x0, y0, x1, y1 = room
+        self.step, self.cap, self.pad = step, cap, pad
+        self.origin = (x0 - pad, y0 - pad)
+        nx = int(math.ceil((x1 - x0 + 2 * pad) / step)) + 1
+        ny = int(math.ceil((y1 - y0 + 2 * pad) / step)) + 1
+        self.shape = (nx, ny)
+        self.margin = step / math.sqrt(2.0)
+        gx = self.origin[0] + step * np.arange(nx)
+        gy = self.origin[1] + step * np.arange(ny)
+        # The walls: distance to the nearest one inside the room, negative outside.
+        wx = np.minimum(gx - x0, x1 - gx)
+        wy = np.minimum(gy - y0, y1 - gy)
+        field = np.minimum(np.minimum(wx[:, None], wy[None, :]), cap)
+        for p in polygons:
+            p = np.asarray(p, dtype=float)
+            if polygon_signed_area([(float(x), float(y)) for x, y in p]) < 0:
+                p = p[::-1]
+            lo = np.floor((p.min(axis=0) - cap - np.array(self.origin)) / step).astype(int)
+            hi = np.ceil((p.max(axis=0) + cap - np.array(self.origin)) / step).astype(int) + 1
+            lo = np.maximum(lo, 0)
+            hi = np.minimum(hi, [nx, ny])
+            px, py = np.meshgrid(gx[lo[0]:hi[0]], gy[lo[1]:hi[1]], indexing="ij")
+            d = _signed_distance(p, px.ravel(), py.ravel()).reshape(px.shape)
+            sub = field[lo[0]:hi[0], lo[1]:hi[1]]
+            np.minimum(sub, d, out=sub)
+        self.values = field
+        self._flat = field.ravel()
+        self._inv = 1.0 / step
+        self._shift = (self.origin[0] / step - 0.5, self.origin[1] / step - 0.5)  # x/step − shift rounds
+        self._ny = ny
+        self._bodies: dict[tuple[float, float], tuple[NDArray[np.complex128], int, float]] = {}
+        self.room = room
+
+    def at(self, xy: FloatArray) -> FloatArray:
+        """The field at the grid node nearest each point of ``xy`` (..., 2).
+
+        Parameters
+        ----------
+        xy
+            Points (cm).
+
+        Returns
+        -------
+        numpy.ndarray
+            Signed distances (cm), capped; points off the grid read its edge.
+        """
+        return self._lookup(xy[..., 0], xy[..., 1])
+
+    def _lookup(self, x: FloatArray, y: FloatArray) -> FloatArray:
+        i = ((x - self.origin[0]) * self._inv + 0.5).astype(np.intp)
+        j = ((y - self.origin[1]) * self._inv + 0.5).astype(np.intp)
+        np.minimum(np.maximum(i, 0, out=i), self.shape[0] - 1, out=i)
+        np.minimum(np.maximum(j, 0, out=j), self._ny - 1, out=j)
+        i *= self._ny
+        i += j
+        out: FloatArray = self._flat[i]
+        return out
+
+    def classify(self, q: FloatArray, hl: float, hw: float, tol: float) -> tuple[BoolArray, NDArray[np.intp]]:
+        """Rectangles the field settles, and the indices of those it cannot.
+
+        The rectangle (half sides ``hl`` along the heading, ``hw`` across) is covered by
+        small disks on a grid of its own; it is **free** if every disk clears every object
+        and wall by the field's margin. It surely **collides** if one of its points — the
+        disk centres and points around its edge, a step apart — lies deeper than ``tol``
+        plus the margin inside an object or outside the room: no translation shorter than
+        that depth separates them. Any other pose is left to the exact test.
+
+        Parameters
+        ----------
+        q
+            Poses (N, 3).
+        hl, hw
+            Half length and half width (cm).
+        tol
+            Penetration that counts as a touch (cm).
+
+        Returns
+        -------
+        tuple
+            ``(hit, todo)``: True where the rectangle surely collides, and the indices of
+            the poses that need the exact test.
+        """
+        pts, n_disks, radius = self._body_points(hl, hw)
+        if math.hypot(hl, hw) > self.pad - 1.0:
+            return np.zeros(len(q), dtype=bool), np.arange(len(q))  # a body too large for the grid
+        # Poses whose centre lies beyond the grid's pad go to the exact test; for the rest
+        # every body point is on the grid, so node indices need no clipping.
+        x0, y0, x1, y1 = self.room
+        on = (q[:, 0] > x0 - 1.0) & (q[:, 0] < x1 + 1.0) & (q[:, 1] > y0 - 1.0) & (q[:, 1] < y1 + 1.0)
+        qo = q if on.all() else q[on]
+        base = (qo[:, 0] * self._inv - self._shift[0]) + 1j * (qo[:, 1] * self._inv - self._shift[1])
+        z = base[:, None] + np.exp(1j * qo[:, 2])[:, None] * pts[None, :]
+        idx = z.real.astype(np.intp)
+        idx *= self._ny
+        idx += z.imag.astype(np.intp)
+        d = self._flat[idx]
+        deep = d.min(axis=1) < -(self.margin + tol)
+        free = d[:, :n_disks].min(axis=1) > radius + self.margin + tol
+        if qo is q:
+            return deep, np.flatnonzero(~(deep | free))
+        hit = np.zeros(len(q), dtype=bool)
+        rows = np.flatnonzero(on)
+        hit[rows] = deep
+        return hit, np.sort(np.concatenate([np.flatnonzero(~on), rows[~(deep | free)]]))
+
+    def _body_points(self, hl: float, hw: float) -> tuple[NDArray[np.complex128], int, float]:
+        """Body-frame points of a rectangle in grid units, as complex numbers: disk centres
+        first, then points of its edge; and the disks' radius (cm)."""
+        key = (hl, hw)
+        got = self._bodies.get(key)
+        if got is None:
+            k = max(1, math.ceil(2 * hw / DISK_SPACING))  # rows of disks across
+            m = max(1, math.ceil(2 * hl / DISK_SPACING))  # columns along
+            a, b = hl / m, hw / k  # each disk covers a 2a × 2b cell
+            gx = -hl + a * (2 * np.arange(m) + 1)
+            gy = -hw + b * (2 * np.arange(k) + 1)
+            disks = np.stack(np.meshgrid(gx, gy, indexing="ij"), axis=-1).reshape(-1, 2)
+            n_side = max(1, math.ceil(2 * hl / EDGE_SPACING)), max(1, math.ceil(2 * hw / EDGE_SPACING))
+            ex = np.linspace(-hl, hl, n_side[0] + 1)
+            ey = np.linspace(-hw, hw, n_side[1] + 1)
+            edge = np.concatenate([
+                np.column_stack([ex, np.full_like(ex, -hw)]), np.column_stack([ex, np.full_like(ex, hw)]),
+                np.column_stack([np.full_like(ey, -hl), ey]), np.column_stack([np.full_like(ey, hl), ey]),
+            ])
+            allp = np.concatenate([disks, edge]) * self._inv
+            got = (allp[:, 0] + 1j * allp[:, 1], len(disks), math.hypot(a, b))
+            self._bodies[key] = got
+        return got
+
+
+def _signed_distance(p: FloatArray, x: FloatArray, y: FloatArray) -> FloatArray:
+    """Signed distance of points to a counter-clockwise convex polygon (negative inside)."""
+    a = p
+    b = np.roll(p, -1, axis=0)
+    e = b - a
+    length2 = np.einsum("ij,ij->i", e, e)
+    keep = length2 > 1e-18
+    a, e, length2 = a[keep], e[keep], length2[keep]
+    rx = x[:, None] - a[None, :, 0]
+    ry = y[:, None] - a[None, :, 1]
+    t = np.clip((rx * e[None, :, 0] + ry * e[None, :, 1]) / length2[None, :], 0.0, 1.0)
+    dx = rx - t * e[None, :, 0]
+    dy = ry - t * e[None, :, 1]
+    dist = np.sqrt((dx * dx + dy * dy).min(axis=1))
+    # Outward normal of a counter-clockwise edge e is (e_y, −e_x): inside, every side is ≤ 0.
+    side = (rx * e[None, :, 1] - ry * e[None, :, 0]) / np.sqrt(length2)[None, :]
+    inside = (side <= 0).all(axis=1)
+    out: FloatArray = np.where(inside, -dist, dist)
+    return out

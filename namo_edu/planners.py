@@ -44,7 +44,16 @@ from .model import (
 )
 from .placement import overlap_maps, sample_placements
 from .push_search import Budget, BudgetExhausted, PlannedPush, PushSearch, SearchSettings
-from .rrt import CollisionFn, ShrinkAttempt, Tree, plan_path, shrink_scales, shrinking_rrt
+from .rrt import (
+    CollisionFn,
+    EdgeFn,
+    ShrinkAttempt,
+    ShrinkResult,
+    Tree,
+    plan_path,
+    shrink_scales,
+    shrinking_rrt,
+)
 from .trace import SearchTrace
 
 if TYPE_CHECKING:  # the planning layer loads pymunk only through the world module
@@ -54,6 +63,7 @@ if TYPE_CHECKING:  # the planning layer loads pymunk only through the world modu
 PLANNERS = ("rrt", "straight", "mincol")
 FOOTPRINT_STEP = 0.1  # the swept body is the union of the body at poses this close (cm) ...
 FOOTPRINT_ANGLE = math.radians(2.0)  # ... and this close in heading
+FIELD_STEP = 0.05  # grid spacing (cm) of the clearance field behind RRT-Connect's collision checks
 
 
 class PlanError(NamoError):
@@ -307,16 +317,20 @@ class _Stop(Exception):
 # ---------------------------------------------------------------------------- RRT planners
 
 
-def _collision_fn_for(
+def _collision_fns_for(
     scenario: Scenario, state: WorldState, ignore: tuple[str, ...] = ()
-) -> Callable[[float], CollisionFn]:
-    checker = CollisionChecker(scenario, state, ignore=ignore)
+) -> tuple[Callable[[float], CollisionFn], Callable[[float], EdgeFn]]:
+    """``scale -> collision_fn`` and ``scale -> edge_fn`` of the body in ``state``, one checker for all."""
+    checker = CollisionChecker(scenario, state, ignore=ignore, field_step=FIELD_STEP)
     r = scenario.robot
 
-    def for_scale(s: float) -> CollisionFn:
+    def collision_for(s: float) -> CollisionFn:
         return lambda q: checker.collides(q, r.length * s, r.width * s)
 
-    return for_scale
+    def edge_for(s: float) -> EdgeFn:
+        return lambda q, group: checker.first_hit(q, r.length * s, r.width * s, group)
+
+    return collision_for, edge_for
 
 
 def _rrt_kwargs(scenario: Scenario, settings: SearchSettings) -> dict[str, Any]:
@@ -371,7 +385,8 @@ def plan_rrt(
     start = scenario.initial_state()
     trace.state_id(start)
     t0 = time.perf_counter()
-    col = _collision_fn_for(scenario, start)(1.0)
+    col_for, edge_for = _collision_fns_for(scenario, start)
+    col = col_for(1.0)
     # The baseline gets the whole time limit: narrow passages (the 18 % room's bands are
     # 0.02 cm wider than the body's diagonal) take tens of thousands of iterations.
     iterations = max(settings.rrt_iterations, 1_000_000)
@@ -385,7 +400,7 @@ def plan_rrt(
 
     res = plan_path(scenario.start, scenario.goal, collision_fn=col, rng=rng,
                     max_iterations=iterations, time_limit=settings.time_limit,
-                    path_fn=dense_free, **_rrt_kwargs(scenario, settings))
+                    path_fn=dense_free, edge_fn=edge_for(1.0), **_rrt_kwargs(scenario, settings))
     _record_attempts(trace, 0, 0, [ShrinkAttempt(1.0, 1.0, res)])
     reason = res.reason if not res.success else "collision-free path found"
     trace.emit("plan", success=res.success, reason=reason, pushes=0)
@@ -465,7 +480,7 @@ def plan_mincol(
     ends = shapely.union_all([shapely.Polygon(rectangle(p, scenario.robot.length, scenario.robot.width))
                               for p in (scenario.start, scenario.goal)])
     at_ends = overlapping(scenario, start, ends)
-    for_scale = _collision_fn_for(scenario, start, at_ends)
+    for_scale, edge_for = _collision_fns_for(scenario, start, at_ends)
     ladder = shrink_scales() if settings.shrink else [1.0]
     first_rung = 0
     reason = f"no plan up to IDBFS depth {settings.max_level} with {settings.samples} paths per depth"
@@ -474,34 +489,41 @@ def plan_mincol(
     path: tuple[Pose, ...] = ()
     shrink_steps = 0
     rounds = 0
+    start_polys = scenario.polygons(start)
+    Candidate = tuple[int, float, int, ShrinkResult, list[Pose], BaseGeometry, tuple[str, ...]]
+    candidates: list[Candidate] | None = None
     try:
         for depth in settings.depths():
             rounds = depth
             trace.emit("depth", depth=depth)
             # Candidate paths: repeated shrinking runs, tried in order of how much the
             # full-size body swept along them overlaps (the minimal collision path first).
-            candidates = []
-            for i in range(settings.samples):
-                sh = shrinking_rrt(
-                    scenario.start, scenario.goal, collision_fn_for=for_scale, rng=rng,
-                    scales=ladder[first_rung:], max_iterations=settings.rrt_iterations,
-                    time_limit=settings.rrt_attempt_time, deadline=budget.deadline,
-                    **_rrt_kwargs(scenario, settings),
-                )
-                _record_attempts(trace, i, depth, sh.attempts)
-                if not sh.success:
-                    if budget.elapsed() > settings.time_limit:
-                        raise BudgetExhausted(f"time limit of {settings.time_limit:g} s reached")
-                    continue
-                rung = ladder.index(sh.scale)
-                shrink_steps = max(shrink_steps, rung)
-                first_rung = rung  # later candidates start where this one found a path
-                poses, fp = path_footprint(scenario, sh.path)
-                rid = search.region(fp)
-                on = search.overlap(start, rid)
-                area = sum(fp.intersection(shapely.Polygon(v)).area for v in scenario.polygons(start))
-                candidates.append((len(on), area, i, sh, poses, fp, on))
-            candidates.sort(key=lambda c: (c[0], c[1], c[2]))
+            # They are drawn once, at the first depth, and searched again deeper at each
+            # later one: the start state is the same, so the same paths (and the push
+            # outcomes the search cached for their footprints) stay valid (docs/results.md).
+            if candidates is None:
+                candidates = []
+                for i in range(settings.samples):
+                    sh = shrinking_rrt(
+                        scenario.start, scenario.goal, collision_fn_for=for_scale, edge_fn_for=edge_for,
+                        rng=rng, scales=ladder[first_rung:], max_iterations=settings.rrt_iterations,
+                        time_limit=settings.rrt_attempt_time, deadline=budget.deadline,
+                        **_rrt_kwargs(scenario, settings),
+                    )
+                    _record_attempts(trace, i, depth, sh.attempts)
+                    if not sh.success:
+                        if budget.elapsed() > settings.time_limit:
+                            raise BudgetExhausted(f"time limit of {settings.time_limit:g} s reached")
+                        continue
+                    rung = ladder.index(sh.scale)
+                    shrink_steps = max(shrink_steps, rung)
+                    first_rung = rung  # later candidates start where this one found a path
+                    poses, fp = path_footprint(scenario, sh.path)
+                    on = search.overlap(start, search.region(fp))
+                    area = sum(fp.intersection(shapely.Polygon(start_polys[scenario.index(o)])).area
+                               for o in on)
+                    candidates.append((len(on), area, i, sh, poses, fp, on))
+                candidates.sort(key=lambda c: (c[0], c[1], c[2]))
             for _n, area, i, sh, poses, fp, on in candidates:
                 trace.emit("placement", index=i, depth=depth, scale=sh.scale, objects=list(on),
                            overlap=area, path=[p.as_list() for p in sh.path])

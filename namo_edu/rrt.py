@@ -28,6 +28,9 @@ from numpy.typing import NDArray
 from .model import Pose
 
 CollisionFn = Callable[[NDArray[np.float64]], NDArray[np.bool_]]
+#: ``edge_fn(poses, group) -> int``: the first group of ``group`` consecutive poses (an edge)
+#: holding a pose in collision, or −1 (e.g. :meth:`namo_edu.geometry.CollisionChecker.first_hit`).
+EdgeFn = Callable[[NDArray[np.float64], int], int]
 Bounds = tuple[float, float, float, float]
 
 
@@ -250,7 +253,7 @@ def plan_path(
     start: Pose, goal: Pose, *, collision_fn: CollisionFn, bounds: Bounds,
     rng: np.random.Generator, weight: float = 1.0, step: float = 1.0, resolution: float = 0.1,
     max_iterations: int = 5000, time_limit: float = 10.0, shortcut: int = 0,
-    path_fn: Callable[[NDArray[np.float64]], bool] | None = None,
+    path_fn: Callable[[NDArray[np.float64]], bool] | None = None, edge_fn: EdgeFn | None = None,
 ) -> RRTResult:
     """RRT-Connect between two SE(2) poses (Kuffner & LaValle 2000; paper Sec. IV-A).
 
@@ -278,6 +281,12 @@ def plan_path(
     path_fn
         A last check of a whole path (poses (N, 3) → acceptable), e.g. a denser collision
         check than the edges get; a path it rejects is dropped and the search goes on.
+    edge_fn
+        The edge check: ``(poses, group) -> `` the first edge (a group of ``group``
+        consecutive poses) holding a pose in collision, or −1. It must agree with
+        ``collision_fn``; by default it calls ``collision_fn`` on growing chunks of poses
+        and stops at the first hit (:func:`first_hit`). A faster one may settle an edge
+        without an exact answer for every pose.
     rng
         The random generator of the samples (and shortcuts): same seed, same trees.
 
@@ -309,54 +318,58 @@ def plan_path(
         return RRTResult(False, f"the {which} pose is in collision", (), ta, tb, None, 0, checks,
                          time.perf_counter() - t0, events)
     x0, y0, x1, y1 = bounds
+    check_edges: EdgeFn = edge_fn or (lambda poses, group: _first_edge(collision_fn, poses, group))
 
-    def steer(tree: Tree, i: int, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], bool]:
+    def grow(tree: Tree, q: NDArray[np.float64], connect: bool) -> tuple[str, int]:
+        """EXTEND (one step towards q) or CONNECT (steps until q is reached or trapped).
+
+        The stretch from the nearest node towards ``q`` is checked in one go, edge by edge
+        at most ``resolution`` apart, stopping at the first pose in collision; CONNECT adds
+        a node at the end of every edge before it, EXTEND only one edge, and only if free.
+        """
+        nonlocal checks
+        i = tree.nearest(q, weight)
         near = tree.q[i]
         d = q - near
         d[2] = _wrap1(float(d[2]))
         dist = math.sqrt(d[0] ** 2 + d[1] ** 2 + (weight * d[2]) ** 2)
-        if dist <= step:
-            return q.copy(), True
-        new = near + d * (step / dist)
-        new[2] = _wrap1(float(new[2]))
-        return new, False
-
-    def extend(tree: Tree, q: NDArray[np.float64]) -> tuple[str, int]:
-        nonlocal checks
-        i = tree.nearest(q, weight)
-        new, reached = steer(tree, i, q)
-        edge = interpolate(tree.q[i], new, weight, resolution)
-        checks += len(edge) - 1
-        if collision_fn(edge[1:]).any():
+        ends, t, per = _stretch(dist, step, resolution, 0 if connect else 1)
+        poses = near + t[:, None] * d  # headings unwrapped: the check needs only their sines and cosines
+        hit = check_edges(poses, per)
+        checks += len(poses) if hit < 0 else min(len(poses), (hit + 1) * per)
+        free_edges = len(ends) if hit < 0 else min(hit, len(ends) - 1)
+        j = i
+        for e in range(free_edges):
+            j = tree.add(q.copy() if ends[e] >= 1.0 else _pose_at(near, d, ends[e]), j)
+        if free_edges and ends[free_edges - 1] >= 1.0:
+            return "reached", j
+        if free_edges == 0:
             return "trapped", -1
-        j = tree.add(new, i)
-        return ("reached" if reached else "advanced"), j
+        return ("trapped" if connect else "advanced"), j
 
-    def connect(tree: Tree, q: NDArray[np.float64]) -> tuple[str, int]:
-        status, j = "advanced", -1
-        while status == "advanced":
-            status, k = extend(tree, q)
-            if k >= 0:
-                j = k
-        return status, j
-
+    lo = np.array([x0, y0, -math.pi])
+    span = np.array([x1, y1, math.pi]) - lo
+    samples = np.empty((0, 3))
     swapped = False
     for it in range(1, max_iterations + 1):
         if time.perf_counter() - t0 > time_limit:
             return RRTResult(False, f"time limit of {time_limit:g} s reached", (), *_order(ta, tb, swapped),
                              None, it - 1, checks, time.perf_counter() - t0, events)
-        q = np.array([rng.uniform(x0, x1), rng.uniform(y0, y1), rng.uniform(-math.pi, math.pi)])
-        status, j = extend(ta, q)
+        k = (it - 1) % _SAMPLE_BLOCK
+        if k == 0:  # uniform samples in the room, drawn a block at a time
+            samples = lo + span * rng.random((_SAMPLE_BLOCK, 3))
+        q = samples[k].copy()
+        status, j = grow(ta, q, False)
         events.append(("extend", int(swapped)))
         if status != "trapped":
-            status2, k = connect(tb, ta.q[j])
+            status2, k = grow(tb, ta.q[j].copy(), True)
             events.append(("connect", int(not swapped)))
             if status2 == "reached":
                 a_branch, b_branch = ta.branch(j), tb.branch(k)
                 start_side, goal_side = (b_branch, a_branch) if swapped else (a_branch, b_branch)
                 poses = np.array(start_side + goal_side[::-1][1:])
                 if shortcut:
-                    poses, extra = _shortcut(poses, collision_fn, rng, weight, resolution, shortcut)
+                    poses, extra = _shortcut(poses, check_edges, rng, weight, resolution, shortcut)
                     checks += extra
                 if path_fn is not None and not path_fn(poses):
                     events.append(("rejected", it))
@@ -375,12 +388,94 @@ def plan_path(
                      max_iterations, checks, time.perf_counter() - t0, events)
 
 
+_SAMPLE_BLOCK = 256
+
+
 def _order(ta: Tree, tb: Tree, swapped: bool) -> tuple[Tree, Tree]:
     return (tb, ta) if swapped else (ta, tb)
 
 
+def _pose_at(near: NDArray[np.float64], d: NDArray[np.float64], f: float) -> NDArray[np.float64]:
+    out = near + f * d
+    out[2] = _wrap1(float(out[2]))
+    return out
+
+
+def _stretch(
+    dist: float, step: float, resolution: float, max_edges: int,
+) -> tuple[list[float], NDArray[np.float64], int]:
+    """A straight stretch of length ``dist`` cut into edges of ``step``, and its poses to check.
+
+    Returns the fraction of the stretch at each edge's end (the last is 1.0 unless
+    ``max_edges`` cut it short), the fractions of the poses to check (each edge from its
+    start, excluded, to its end, included, at most ``resolution`` apart), and the number of
+    poses of each full edge (pose ``h`` lies on edge ``min(h // per, full edges)``).
+    """
+    per = max(1, math.ceil(step / resolution - 1e-9))
+    local = _LOCAL.get((step, per))
+    if local is None:
+        local = _LOCAL.setdefault((step, per), step * np.arange(1, per + 1) / per)
+    if max_edges == 1 and dist > step + 1e-9:  # EXTEND by one full step: the common case
+        return [step / dist], local / dist, per
+    full = int(dist / step + 1e-9) if dist > 0 else 0
+    if full * step >= dist - 1e-9:
+        full = max(0, full - 1) if dist > 0 else 0  # the last edge is the stretch's end
+    if max_edges and full >= max_edges:
+        full, rem = max_edges, 0.0
+    else:
+        rem = dist - full * step
+    parts = [(np.arange(full)[:, None] * step + local[None, :]).ravel()] if full else []
+    ends = [(e + 1) * step / dist for e in range(full)] if dist > 0 else []
+    if rem > 0 or not ends:
+        c = max(1, math.ceil(rem / resolution - 1e-9))
+        parts.append(full * step + rem * np.arange(1, c + 1) / c)
+        ends.append(1.0)
+    t = np.concatenate(parts) / dist if dist > 0 else np.ones(1)
+    return ends, t, per
+
+
+_LOCAL: dict[tuple[float, int], NDArray[np.float64]] = {}
+
+
+def _first_edge(collision_fn: CollisionFn, poses: NDArray[np.float64], group: int) -> int:
+    h = first_hit(collision_fn, poses, 2 * group)
+    return h // group if h >= 0 else -1
+
+
+def first_hit(collision_fn: CollisionFn, poses: NDArray[np.float64], chunk: int = 16) -> int:
+    """The index of the first pose in collision, or −1: checked in growing chunks, stopping early.
+
+    Parameters
+    ----------
+    collision_fn
+        ``poses (N, 3) -> (N,)`` booleans.
+    poses
+        The poses, in the order the robot would reach them.
+    chunk
+        The first chunk's size; each next one is twice as large.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> wall = lambda q: q[:, 0] > 2.5
+    >>> first_hit(wall, np.array([[x, 0.0, 0.0] for x in range(5)], dtype=float))
+    3
+    """
+    i, n = 0, len(poses)
+    while i < n:
+        j = min(n, i + chunk)
+        h = collision_fn(poses[i:j])
+        if h.any():
+            return i + int(np.argmax(h))
+        i, chunk = j, 2 * chunk
+    return -1
+
+
 def _shortcut(
-    poses: NDArray[np.float64], collision_fn: CollisionFn, rng: np.random.Generator, w: float,
+    poses: NDArray[np.float64], edge_fn: EdgeFn, rng: np.random.Generator, w: float,
     resolution: float, attempts: int,
 ) -> tuple[NDArray[np.float64], int]:
     checks = 0
@@ -392,7 +487,7 @@ def _shortcut(
             continue
         edge = interpolate(poses[i], poses[j], w, resolution)
         checks += len(edge)
-        if not collision_fn(edge).any():
+        if edge_fn(edge, len(edge)) < 0:
             poses = np.concatenate([poses[: i + 1], poses[j:]])
     return poses, checks
 
@@ -474,6 +569,7 @@ def shrink_scales(min_area: float = 0.05, factor: float = 0.9) -> list[float]:
 def shrinking_rrt(
     start: Pose, goal: Pose, *, collision_fn_for: Callable[[float], CollisionFn], bounds: Bounds,
     rng: np.random.Generator, weight: float, scales: list[float] | None = None,
+    edge_fn_for: Callable[[float], EdgeFn] | None = None,
     max_iterations: int = 2000, time_limit: float = 2.0, deadline: float | None = None,
     **kw: float,
 ) -> ShrinkResult:
@@ -489,6 +585,8 @@ def shrinking_rrt(
         The start and goal poses.
     collision_fn_for
         ``scale -> collision_fn`` for the body with both sides multiplied by ``scale``.
+    edge_fn_for
+        ``scale -> edge_fn`` (see :func:`plan_path`), or None for the default.
     bounds
         ``(xmin, ymin, xmax, ymax)`` for the samples.
     rng
@@ -527,7 +625,8 @@ def shrinking_rrt(
             if limit <= 0:
                 return ShrinkResult(False, "time limit reached while shrinking", (), s, attempts)
         res = plan_path(start, goal, collision_fn=collision_fn_for(s), bounds=bounds, rng=rng,
-                        weight=weight, max_iterations=max_iterations, time_limit=limit, **kw)  # type: ignore[arg-type]
+                        weight=weight, max_iterations=max_iterations, time_limit=limit,
+                        edge_fn=edge_fn_for(s) if edge_fn_for else None, **kw)  # type: ignore[arg-type]
         attempts.append(ShrinkAttempt(s, s * s, res))
         if res.success:
             return ShrinkResult(True, f"path found at {s * s:.0%} of the body's area", res.path, s, attempts)

@@ -1,4 +1,4 @@
-"""Fixtures shared by the explorer tests: the known traces of ``explorer_traces``, planned once."""
+"""Fixtures shared by the explorer tests: the committed traces of ``explorer_traces``, loaded once."""
 
 from __future__ import annotations
 

@@ -26,7 +26,7 @@ from PIL import Image
 
 from namo_edu.model import Push, PushOutcome
 from namo_edu.planners import plan
-from namo_edu.scenarios import fig3_scene
+from namo_edu.scenarios import fig3_scene, fig4_scene
 from namo_edu.trace import SearchTrace
 from namo_edu.views import TraceViewError, draw_step_world
 from namo_edu.widgets import Explorer, IDBFSExplorer, PlacementExplorer, RRTExplorer, SearchTreeExplorer
@@ -446,9 +446,16 @@ def test_rrt_is_deterministic(rrt: RRTExplorer, mincol: SearchTrace) -> None:
 
 
 @pytest.mark.slow
-def test_the_mincol_trace_is_deterministic(mincol: SearchTrace) -> None:
+def test_the_mincol_trace_is_deterministic() -> None:
+    first = plan(fig3_scene(), "mincol", seed=0, **MINCOL_OPTIONS).trace
     again = plan(fig3_scene(), "mincol", seed=0, **MINCOL_OPTIONS).trace
-    assert again.to_dict() == mincol.to_dict()
+    assert again.to_dict() == first.to_dict()
+    assert [e.kind for e in first.events].count("shrink") == len(first.rrt) > 0
+
+
+def test_the_straight_fixtures_are_what_the_planner_plans(fig4: SearchTrace, fig3: SearchTrace) -> None:
+    assert plan(fig4_scene(), "straight", seed=0).trace.to_dict() == fig4.to_dict()
+    assert plan(fig3_scene(), "straight", seed=0).trace.to_dict() == fig3.to_dict()
 
 
 def test_rrt_explorer_needs_rrt_attempts(fig4: SearchTrace) -> None:

@@ -1,0 +1,103 @@
+"""The clearance-field collision check (RRT-Connect's edge check) against shapely and the exact test."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+
+from namo_edu import scenarios
+from namo_edu.geometry import ClearanceField, CollisionChecker
+from namo_edu.rrt import first_hit
+
+TOL = 1e-4  # cm: a pose whose answer flips when the body grows or shrinks by this is borderline
+SCALES = (1.0, 0.6, 0.3, 0.0)
+
+
+def _rectangles(q: np.ndarray, length: float, width: float) -> np.ndarray:
+    c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
+    corners = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * [length / 2, width / 2]
+    x = q[:, 0:1] + c[:, None] * corners[:, 0] - s[:, None] * corners[:, 1]
+    y = q[:, 1:2] + s[:, None] * corners[:, 0] + c[:, None] * corners[:, 1]
+    return shapely.polygons(np.stack([x, y], axis=-1))
+
+
+def _shapely_truth(scene: scenarios.Scenario, q: np.ndarray, length: float, width: float) -> tuple:
+    objects = shapely.union_all([shapely.Polygon(v) for v in scene.polygons(scene.initial_state())])
+    room = shapely.box(*scene.room)
+    shapely.prepare(objects)
+    if length == 0.0:
+        pts = shapely.points(q[:, :2])
+        grown = shapely.buffer(pts, TOL)
+        sure_hit = shapely.within(pts, objects.buffer(-TOL)) | ~shapely.within(pts, room.buffer(-TOL))
+        sure_free = ~shapely.intersects(grown, objects) & shapely.within(grown, room)
+        return sure_hit, sure_free
+    shrunk = _rectangles(q, length - 2 * TOL, width - 2 * TOL)
+    grown = _rectangles(q, length + 2 * TOL, width + 2 * TOL)
+    sure_hit = shapely.intersects(shrunk, objects) | ~shapely.within(shrunk, room)
+    sure_free = ~shapely.intersects(grown, objects) & shapely.within(grown, room)
+    return sure_hit, sure_free
+
+
+@pytest.mark.parametrize("clutter", scenarios.PAPER_CLUTTER)
+def test_field_check_agrees_with_shapely_on_10000_poses_per_scale(clutter: float) -> None:
+    """Zero disagreements with shapely beyond ±1e-4 cm, at every scale of the shrink ladder."""
+    scene = scenarios.paper_room(clutter, 5, layout="scatter")
+    checker = CollisionChecker(scene, scene.initial_state(), field_step=0.05)
+    rng = np.random.default_rng(int(clutter * 100))
+    x0, y0, x1, y1 = scene.room
+    for scale in SCALES:
+        q = np.column_stack([rng.uniform(x0, x1, 10_000), rng.uniform(y0, y1, 10_000),
+                             rng.uniform(-math.pi, math.pi, 10_000)])
+        length, width = scene.robot.length * scale, scene.robot.width * scale
+        got = checker.collides(q, length, width)
+        sure_hit, sure_free = _shapely_truth(scene, q, length, width)
+        assert not (sure_hit & ~got).any(), f"missed collisions at scale {scale}"
+        assert not (sure_free & got).any(), f"false collisions at scale {scale}"
+        assert 0.05 < got.mean() < 0.999  # both answers occur: the test can fail either way
+
+
+def test_field_answers_equal_the_exact_test_near_obstacles() -> None:
+    """Poses sampled close to the objects, where the field must defer: same answers as without it."""
+    scene = scenarios.paper_room(0.43, 1)
+    state = scene.initial_state()
+    exact = CollisionChecker(scene, state)
+    fast = CollisionChecker(scene, state, field_step=0.05)
+    rng = np.random.default_rng(3)
+    corners = np.array([p for poly in scene.polygons(state) for p in poly])
+    base = corners[rng.integers(len(corners), size=20_000)]
+    q = np.column_stack([base + rng.normal(0.0, 1.2, size=base.shape),
+                         rng.uniform(-math.pi, math.pi, 20_000)])
+    for scale in SCALES:
+        length, width = scene.robot.length * scale, scene.robot.width * scale
+        assert np.array_equal(fast.collides(q, length, width), exact.collides(q, length, width))
+
+
+def test_first_hit_is_the_first_colliding_edge() -> None:
+    scene = scenarios.paper_room(0.37, 2, layout="scatter")
+    checker = CollisionChecker(scene, scene.initial_state(), field_step=0.05)
+    rng = np.random.default_rng(0)
+    x0, y0, x1, y1 = scene.room
+    for _ in range(300):
+        a = np.array([rng.uniform(x0, x1), rng.uniform(y0, y1), rng.uniform(-math.pi, math.pi)])
+        b = a + rng.normal(0.0, 3.0, 3)
+        poses = a + np.linspace(0.02, 1.0, 120)[:, None] * (b - a)
+        for scale in (1.0, 0.5):
+            length, width = scene.robot.length * scale, scene.robot.width * scale
+            hits = checker.collides(poses, length, width)
+            want = int(np.argmax(hits)) // 10 if hits.any() else -1
+            assert checker.first_hit(poses, length, width, group=10) == want
+            def fn(p: np.ndarray, length: float = length, width: float = width) -> np.ndarray:
+                return checker.collides(p, length, width)
+
+            assert first_hit(fn, poses) == (int(np.argmax(hits)) if hits.any() else -1)
+
+
+def test_clearance_field_is_the_signed_distance() -> None:
+    square = np.array([[1.0, 1.0], [3.0, 1.0], [3.0, 3.0], [1.0, 3.0]])
+    field = ClearanceField([square[::-1]], (0.0, 0.0, 10.0, 10.0), 0.05, cap=3.0)  # clockwise too
+    pts = np.array([[2.0, 2.0], [2.0, 1.25], [4.0, 2.0], [4.0, 4.0], [8.0, 5.0], [9.5, 5.0], [10.5, 5.0]])
+    want = [-1.0, -0.25, 1.0, math.sqrt(2.0), 2.0, 0.5, -0.5]  # inside, outside, walls
+    assert field.at(pts) == pytest.approx(want, abs=1e-9)
