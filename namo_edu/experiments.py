@@ -52,7 +52,8 @@ from typing import IO, TYPE_CHECKING, Any, NamedTuple
 from .model import NamoError, Pose, Scenario, WorldState, atomic_path, polygon_centroid, write_json_atomic
 from .planners import PLANNERS, plan, plan_to_dict
 from .push_search import SearchSettings
-from .scenarios import PAPER_CLUTTER, paper_room
+from .readings import DEFAULT, Reading
+from .scenarios import PAPER_CLUTTER
 from .validate import check_plan_document, validate_plan
 
 if TYPE_CHECKING:
@@ -76,7 +77,16 @@ ABLATIONS: dict[str, tuple[str, ...]] = {
     "no-idbfs": ("straight", "mincol"),
 }
 
-LAYOUTS = ("grid", "scatter")
+LAYOUTS = ("grid", "scatter", "jittered")
+
+#: The reading switches (design §1.1) that can change each planner's result. A planner's
+#: rows are shared by the readings that agree on these: the baseline's rows, say, do not
+#: depend on the contact rule, so a sweep runs them once for all contact rules.
+RELEVANT: dict[str, tuple[str, ...]] = {
+    "rrt": ("layout", "jitter", "endpoints", "start_goal"),
+    "straight": ("layout", "jitter", "contact", "corridor", "push_cap"),
+    "mincol": ("layout", "jitter", "endpoints", "start_goal", "contact", "push_cap", "footprint"),
+}
 
 #: The paper's names of our planners.
 PAPER_NAMES = {"rrt": "RRT-Connect", "straight": "straight-line", "mincol": "minimal collision"}
@@ -96,9 +106,11 @@ PAPER_TRIALS = 10
 #: the plan, false when it rejected a plan the planner called a success, and null when the
 #: planner found none; ``pushes`` counts the plan's pushes; ``displacement`` is the sum over
 #: objects of the distance (cm) between their initial and final centroids; ``path_length``
-#: the xy length (cm) of the robot path (for ``straight``, its two ends: the corridor).
+#: the xy length (cm) of the robot path (for ``straight``, its two ends: the corridor);
+#: ``reading`` the switches of design §1.1 that can change the planner's result
+#: (:data:`RELEVANT`), and their values.
 ROW_KEYS = (
-    "planner", "ablation", "clutter", "trial", "layout", "seed", "scenario",
+    "planner", "ablation", "clutter", "trial", "layout", "seed", "reading", "scenario",
     "success", "validated", "reason",
     "time_s", "pushes", "pushes_simulated", "nodes", "shrink_steps", "displacement", "path_length",
 )
@@ -116,7 +128,7 @@ CSV_HEADER = (
     "ci_low", "ci_high", "median_time_s", "median_pushes", "paper_successes", "paper_trials",
 )
 
-Key = tuple[str, str, str, float, int, int]
+Key = tuple[str, str, str, float, int, int, str]
 
 
 # ---------------------------------------------------------------------------- trials
@@ -177,12 +189,16 @@ class Trial:
         Seeds the room and the planner.
     ablation
         A name from :data:`ABLATIONS` that applies to ``planner`` (``"none"``: none).
+    reading
+        The reading of the paper's open points (design §1.1); its layout must be
+        ``layout``. None: :data:`~namo_edu.readings.DEFAULT` with this layout.
 
     Raises
     ------
     ExperimentError
         For an unknown planner, layout or ablation, an ablation that does not apply to
-        the planner, a bad clutter level, or a trial index or seed that is not an integer.
+        the planner, a bad clutter level, a trial index or seed that is not an integer, or a
+        reading of another layout.
 
     Examples
     --------
@@ -197,6 +213,7 @@ class Trial:
     layout: str
     seed: int
     ablation: str
+    reading: Reading | None = None
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -211,20 +228,54 @@ class Trial:
         if self.layout not in LAYOUTS:
             raise ExperimentError("trial", "layout",
                                   f"unknown layout {self.layout!r} (known: {', '.join(LAYOUTS)})")
+        if self.reading is None:
+            object.__setattr__(self, "reading", dataclasses.replace(DEFAULT, layout=self.layout))
+        elif not isinstance(self.reading, Reading) or self.reading.layout != self.layout:
+            raise ExperimentError("trial", "reading", f"must be a Reading of layout {self.layout!r}, "
+                                  f"got {self.reading!r}")
         _check_ablation(self.ablation, "trial")
         if self.planner not in ABLATIONS[self.ablation]:
             raise ExperimentError("trial", "ablation", f"{self.ablation} does not apply to {self.planner} "
                                   f"(only to {', '.join(ABLATIONS[self.ablation])})")
 
     @property
+    def switches(self) -> dict[str, Any]:
+        """The reading's switches that can change this planner's result (:data:`RELEVANT`)."""
+        assert self.reading is not None
+        return planner_reading(self.reading, self.planner)
+
+    @property
     def key(self) -> Key:
         """What identifies the trial's row in ``results.jsonl``."""
-        return (self.planner, self.ablation, self.layout, self.clutter, self.trial, self.seed)
+        return (self.planner, self.ablation, self.layout, self.clutter, self.trial, self.seed,
+                json.dumps(self.switches, sort_keys=True))
 
     @property
     def label(self) -> str:
         """The table's name for the planner, ``mincol`` or ``mincol (no-level2)``."""
         return _label(self.planner, self.ablation)
+
+
+def planner_reading(reading: Reading, planner: str) -> dict[str, Any]:
+    """The switches of ``reading`` that can change ``planner``'s result, and their values.
+
+    Parameters
+    ----------
+    reading
+        A reading.
+    planner
+        A planner of :data:`RELEVANT`.
+
+    Returns
+    -------
+    dict
+
+    Examples
+    --------
+    >>> planner_reading(Reading(contact="stop"), "rrt")
+    {'endpoints': 'fixed', 'layout': 'grid', 'start_goal': 'free'}
+    """
+    return {k: v for k, v in reading.as_dict().items() if k in RELEVANT[planner]}
 
 
 def _label(planner: str, ablation: str) -> str:
@@ -425,7 +476,9 @@ def total_displacement(scenario: Scenario, final: WorldState) -> float:
     return total
 
 
-def run_trial(trial: Trial, settings: SearchSettings | None = None) -> dict[str, Any]:
+def run_trial(
+    trial: Trial, settings: SearchSettings | None = None, rrt_time_limit: float | None = None,
+) -> dict[str, Any]:
     """Run one trial and return its row (:data:`ROW_KEYS`), plain JSON-able data.
 
     Builds the room, plans with the ablation's settings (:func:`ablation_settings`) and
@@ -438,17 +491,25 @@ def run_trial(trial: Trial, settings: SearchSettings | None = None) -> dict[str,
     trial
         The trial.
     settings
-        The base search settings; the paper's if None.
+        The base search settings; the paper's if None. The trial's reading sets its
+        switches.
+    rrt_time_limit
+        The baseline's time limit (s) instead of ``settings.time_limit``, if given: a
+        failing baseline trial costs its whole limit, so sweeps may lower it.
 
     Returns
     -------
     dict
         The row: the keys of :data:`ROW_KEYS`, in that order.
     """
+    reading = trial.reading
+    assert reading is not None
     base = settings or SearchSettings()
-    run_settings = ablation_settings(trial.ablation, base)
-    scene = paper_room(trial.clutter, trial.seed, layout="scatter" if trial.layout == "scatter" else "grid")
-    result = plan(scene, trial.planner, trial.seed, run_settings)
+    if trial.planner == "rrt" and rrt_time_limit is not None:
+        base = dataclasses.replace(base, time_limit=rrt_time_limit)
+    run_settings = reading.search(ablation_settings(trial.ablation, base))
+    scene = reading.room(trial.clutter, trial.seed)
+    result = plan(scene, trial.planner, trial.seed, run_settings, physics=reading.physics())
     success, reason = result.success, result.reason
     validated: bool | None = None
     if result.success:
@@ -468,6 +529,7 @@ def run_trial(trial: Trial, settings: SearchSettings | None = None) -> dict[str,
         "trial": trial.trial,
         "layout": trial.layout,
         "seed": trial.seed,
+        "reading": trial.switches,
         "scenario": scene.name,
         "success": success,
         "validated": validated,
@@ -494,11 +556,11 @@ def row_key(row: Mapping[str, Any]) -> Key:
     Returns
     -------
     tuple
-        ``(planner, ablation, layout, clutter, trial, seed)``, clutter rounded as in
-        :func:`clutter_fraction`.
+        ``(planner, ablation, layout, clutter, trial, seed, switches)``, clutter rounded as
+        in :func:`clutter_fraction`, the switches as sorted JSON.
     """
     return (row["planner"], row["ablation"], row["layout"], round(float(row["clutter"]), 6),
-            int(row["trial"]), int(row["seed"]))
+            int(row["trial"]), int(row["seed"]), json.dumps(row["reading"], sort_keys=True))
 
 
 # ---------------------------------------------------------------------------- results file
@@ -609,10 +671,10 @@ def _prepare_folder(out: Path) -> None:
         raise ExperimentError(str(out), "out_dir", "the output folder is not writable")
 
 
-def _check_run_file(out: Path, settings: SearchSettings) -> None:
+def _check_run_file(out: Path, settings: SearchSettings, rrt_time_limit: float | None = None) -> None:
     """``run.json`` records the settings; rows planned with other settings are not mixed."""
     path = out / RUN_FILE
-    want = {"format": RUN_FORMAT, "settings": _settings_dict(settings)}
+    want = {"format": RUN_FORMAT, "settings": {**_settings_dict(settings), "rrt_time_limit": rrt_time_limit}}
     if path.exists():
         try:
             have = json.loads(path.read_text(encoding="utf-8"))
@@ -663,6 +725,7 @@ def _append(f: IO[str], row: Mapping[str, Any]) -> None:
 def run_table(
     trial_list: Sequence[Trial], settings: SearchSettings | None, out_dir: str | os.PathLike[str], *,
     executor: cf.Executor | None = None, jobs: int = 1, progress: bool = True,
+    rrt_time_limit: float | None = None,
 ) -> TableRun:
     """Run trials, appending each row to ``out_dir/results.jsonl``; resume where it stopped.
 
@@ -691,6 +754,9 @@ def run_table(
         Worker processes when no ``executor`` is given (≥ 1).
     progress
         Show a tqdm bar with the ETA and each planner's successes so far.
+    rrt_time_limit
+        The baseline's time limit (s) instead of the settings' (see :func:`run_trial`);
+        recorded in ``run.json`` too.
 
     Returns
     -------
@@ -723,7 +789,7 @@ def run_table(
     _prepare_folder(out)
     path = out / RESULTS_FILE
     with _locked(out):
-        _check_run_file(out, settings)
+        _check_run_file(out, settings, rrt_time_limit)
         existing, valid = _read_rows(path)
         done: dict[Key, dict[str, Any]] = {}
         for row in existing:
@@ -757,7 +823,7 @@ def run_table(
                     bar.set_postfix_str(postfix(), refresh=False)
                     bar.update(1)
 
-                for row in _rows_of(todo, settings, executor, jobs):
+                for row in _rows_of(todo, settings, executor, jobs, rrt_time_limit):
                     record(row)
         except OSError as exc:
             raise ExperimentError(str(path), "out_dir", f"cannot write: {exc.strerror or exc}") from None
@@ -775,17 +841,18 @@ def run_table(
 
 def _rows_of(
     todo: list[Trial], settings: SearchSettings, executor: cf.Executor | None, jobs: int,
+    rrt_time_limit: float | None = None,
 ) -> Iterator[dict[str, Any]]:
     """Rows of ``todo`` as the trials finish (in order when run in this process)."""
     if not todo:
         return
     if executor is None and jobs == 1:
         for t in todo:
-            yield run_trial(t, settings)
+            yield run_trial(t, settings, rrt_time_limit)
         return
     own = executor is None
     ex = executor if executor is not None else cf.ProcessPoolExecutor(min(jobs, len(todo)))
-    futures = [ex.submit(run_trial, t, settings) for t in todo]
+    futures = [ex.submit(run_trial, t, settings, rrt_time_limit) for t in todo]
     try:
         for fut in cf.as_completed(futures):
             yield fut.result()

@@ -19,6 +19,7 @@ is data (``success=False``), bad options are errors (:class:`PlanError`).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import time
@@ -35,6 +36,7 @@ from .geometry import CollisionChecker, overlapping, path_ends, straight_path, s
 from .model import (
     PLAN_FORMAT,
     NamoError,
+    PathSpec,
     Pose,
     Scenario,
     WorldState,
@@ -124,6 +126,10 @@ class PlanResult:
         Time (s), pushes simulated, search nodes, shrink steps, the reason and more.
     trace
         The search trace of the run.
+    reading
+        The reading of the paper's open points the plan was made under (design §1.1): the
+        search's ``endpoints``, ``corridor``, ``start_goal``, ``footprint`` and
+        ``push_cap``, and the physics' ``contact``.
     """
 
     scenario: Scenario
@@ -137,6 +143,7 @@ class PlanResult:
     robot_path: tuple[Pose, ...] = ()
     stats: dict[str, Any] = field(default_factory=dict)
     trace: SearchTrace = field(default_factory=SearchTrace)
+    reading: dict[str, Any] = field(default_factory=dict)
 
 
 def plan(
@@ -198,7 +205,34 @@ def plan(
     }.get(planner)
     if fn is None:
         raise PlanError("plan", "planner", f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})")
-    return fn(scenario, seed, settings, physics)
+    result = fn(scenario, seed, settings, physics)
+    result.reading = reading_of(settings, physics)
+    result.trace.reading = dict(result.reading)
+    return result
+
+
+def reading_of(settings: SearchSettings, physics: PhysicsSettings | None = None) -> dict[str, Any]:
+    """The switches of design §1.1 that a planner run uses, as plain data.
+
+    Parameters
+    ----------
+    settings
+        The search settings.
+    physics
+        The simulation settings (``contact``); the defaults if None.
+
+    Returns
+    -------
+    dict
+
+    Examples
+    --------
+    >>> reading_of(SearchSettings(endpoints="sampled"))["endpoints"]
+    'sampled'
+    """
+    return {"endpoints": settings.endpoints, "contact": physics.contact if physics else "chain",
+            "corridor": settings.corridor, "start_goal": settings.start_goal,
+            "push_cap": settings.push_distance, "footprint": settings.footprint}
 
 
 def _settings_dict(s: SearchSettings) -> dict[str, Any]:
@@ -246,6 +280,9 @@ def plan_straight(
     PlanResult
         With the cleared :class:`Corridor` and its two ends as ``robot_path`` on success.
     """
+    given = scenario
+    if settings.corridor == "body":  # reading ``corridor`` (design §1.1): as wide as the robot
+        scenario = dataclasses.replace(scenario, path=PathSpec(scenario.path.length, scenario.robot.width))
     rng, trace, budget, search, start = _push_planning(scenario, "straight", seed, settings, physics)
     maps = overlap_maps(scenario, start)
     path = scenario.path
@@ -306,7 +343,7 @@ def plan_straight(
         "shrink_steps": 0, "physics_time_s": budget.physics_time, "idbfs_depth": rounds,
         "reason": reason,
     }
-    return PlanResult(scenario, "straight", seed, success, reason, tuple(pushes), result_state,
+    return PlanResult(given, "straight", seed, success, reason, tuple(pushes), result_state,
                       corridor, robot_path, stats, trace)
 
 
@@ -398,7 +435,8 @@ def plan_rrt(
         path = densify(tuple(Pose(*map(float, q)) for q in poses), 0.05, math.radians(2.0))
         return not checker.collides(np.array([p.as_list() for p in path]), r.length, r.width).any()
 
-    res = plan_path(scenario.start, scenario.goal, collision_fn=col, rng=rng,
+    q0, q1 = endpoints(scenario, start, settings, rng)
+    res = plan_path(q0, q1, collision_fn=col, rng=rng,
                     max_iterations=iterations, time_limit=settings.time_limit,
                     path_fn=dense_free, edge_fn=edge_for(1.0), **_rrt_kwargs(scenario, settings))
     _record_attempts(trace, 0, 0, [ShrinkAttempt(1.0, 1.0, res)])
@@ -475,81 +513,51 @@ def plan_mincol(
         full-size footprint on success; ``stats["shrink_steps"]`` counts the shrink steps.
     """
     rng, trace, budget, search, start = _push_planning(scenario, "mincol", seed, settings, physics)
-    # Objects under the full-size body at the start or the goal are part of the footprint
-    # whatever the path (design §2.5): the shrunk body's RRT does not avoid them.
-    ends = shapely.union_all([shapely.Polygon(rectangle(p, scenario.robot.length, scenario.robot.width))
-                              for p in (scenario.start, scenario.goal)])
-    at_ends = overlapping(scenario, start, ends)
-    for_scale, edge_for = _collision_fns_for(scenario, start, at_ends)
-    ladder = shrink_scales() if settings.shrink else [1.0]
-    first_rung = 0
     reason = f"no plan up to IDBFS depth {settings.max_level} with {settings.samples} paths per depth"
-    success, final = False, start
+    success, final, chosen = False, start, None
     pushes: tuple[PlannedPush, ...] = ()
-    path: tuple[Pose, ...] = ()
-    shrink_steps = 0
-    rounds = 0
-    start_polys = scenario.polygons(start)
-    Candidate = tuple[int, float, int, ShrinkResult, list[Pose], BaseGeometry, tuple[str, ...]]
-    candidates: list[Candidate] | None = None
+    shrink_steps, rounds = 0, 0
+    candidates: list[_Candidate] | None = None
     try:
         for depth in settings.depths():
             rounds = depth
             trace.emit("depth", depth=depth)
-            # Candidate paths: repeated shrinking runs, tried in order of how much the
-            # full-size body swept along them overlaps (the minimal collision path first).
-            # They are drawn once, at the first depth, and searched again deeper at each
-            # later one: the start state is the same, so the same paths (and the push
-            # outcomes the search cached for their footprints) stay valid (docs/results.md).
+            # The candidate paths are drawn once, at the first depth, and searched again
+            # deeper at each later one: the start state is the same, so the same paths (and
+            # the push outcomes the search cached for their footprints) stay valid.
             if candidates is None:
-                candidates = []
-                for i in range(settings.samples):
-                    sh = shrinking_rrt(
-                        scenario.start, scenario.goal, collision_fn_for=for_scale, edge_fn_for=edge_for,
-                        rng=rng, scales=ladder[first_rung:], max_iterations=settings.rrt_iterations,
-                        time_limit=settings.rrt_attempt_time, deadline=budget.deadline,
-                        **_rrt_kwargs(scenario, settings),
-                    )
-                    _record_attempts(trace, i, depth, sh.attempts)
-                    if not sh.success:
-                        if budget.elapsed() > settings.time_limit:
-                            raise BudgetExhausted(f"time limit of {settings.time_limit:g} s reached")
-                        continue
-                    rung = ladder.index(sh.scale)
-                    shrink_steps = max(shrink_steps, rung)
-                    first_rung = rung  # later candidates start where this one found a path
-                    poses, fp = path_footprint(scenario, sh.path)
-                    on = search.overlap(start, search.region(fp))
-                    area = sum(fp.intersection(shapely.Polygon(start_polys[scenario.index(o)])).area
-                               for o in on)
-                    candidates.append((len(on), area, i, sh, poses, fp, on))
-                candidates.sort(key=lambda c: (c[0], c[1], c[2]))
-            for _n, area, i, sh, poses, fp, on in candidates:
-                trace.emit("placement", index=i, depth=depth, scale=sh.scale, objects=list(on),
-                           overlap=area, path=[p.as_list() for p in sh.path])
-                if depth == 0 and on:
+                candidates, shrink_steps = _mincol_candidates(scenario, start, settings, rng, search, trace,
+                                                              budget, depth)
+            for c in candidates:
+                trace.emit("placement", index=c.index, depth=depth, scale=c.shrink.scale,
+                           objects=list(c.objects), overlap=c.area, path=[p.as_list() for p in c.shrink.path],
+                           start=c.start.as_list(), goal=c.goal.as_list())
+                if depth == 0 and c.objects:
                     continue
-                fixed = [o for o in on if not scenario.obstacle(o).movable]
+                fixed = [o for o in c.objects if not scenario.obstacle(o).movable]
                 if fixed:
-                    trace.emit("pruned", placement=i, reason=f"the path overlaps {', '.join(fixed)}, "
+                    trace.emit("pruned", placement=c.index, reason=f"the path overlaps {', '.join(fixed)}, "
                                "which cannot be pushed")
                     continue
                 state: WorldState = start
                 plan_pushes: tuple[PlannedPush, ...] = ()
-                if on:
-                    res = search.clear_footprint(start, fp, depth, i,
-                                                 order=order_along(scenario, start, poses))
+                if c.objects:
+                    res = search.clear_footprint(start, c.footprint, depth, c.index,
+                                                 order=order_along(scenario, start, c.poses))
                     if not res.success:
                         continue
                     state, plan_pushes = res.state, res.pushes
-                # The full-size robot drives the path: re-check it against the final state.
-                dense = densify(sh.path, 0.05, math.radians(2.0))
+                # The full-size robot drives the path: re-check it against the final state,
+                # at the poses its footprint was made of.
+                check = c.poses if settings.footprint == "waypoints" else densify(
+                    c.shrink.path, 0.05, math.radians(2.0))
                 hits = CollisionChecker(scenario, state).collides(
-                    np.array([p.as_list() for p in dense]), scenario.robot.length, scenario.robot.width)
+                    np.array([p.as_list() for p in check]), scenario.robot.length, scenario.robot.width)
                 if hits.any():
-                    trace.emit("pruned", placement=i, reason="the full-size robot still collides on the path")
+                    trace.emit("pruned", placement=c.index,
+                               reason="the full-size robot still collides on the path")
                     continue
-                success, pushes, final, path = True, plan_pushes, state, sh.path
+                success, pushes, final, chosen = True, plan_pushes, state, c
                 break
             if success:
                 break
@@ -563,17 +571,114 @@ def plan_mincol(
         "shrink_steps": shrink_steps, "physics_time_s": budget.physics_time, "idbfs_depth": rounds,
         "reason": reason,
     }
+    if chosen is not None:
+        stats["footprint_area"] = chosen.footprint.area
     return PlanResult(scenario, "mincol", seed, success, reason, tuple(pushes), final, None,
-                      tuple(path), stats, trace)
+                      chosen.shrink.path if chosen else (), stats, trace)
+
+
+@dataclass
+class _Candidate:
+    """A candidate path of the minimal collision planner and its footprint."""
+
+    index: int
+    shrink: ShrinkResult
+    start: Pose
+    goal: Pose
+    poses: list[Pose]
+    footprint: BaseGeometry
+    objects: tuple[str, ...]
+    area: float
+
+
+def endpoints(
+    scenario: Scenario, state: WorldState, settings: SearchSettings, rng: np.random.Generator,
+) -> tuple[Pose, Pose]:
+    """The start and goal of one footprint sample (reading ``endpoints``, design §1.1).
+
+    ``fixed``: the scenario's own. ``sampled``: drawn in the zones by the ``start_goal``
+    rule — Sec. III, "The start and goal position are sampled … only valid if … the rigid
+    body (for the minimal collision planner) fits within the rectangle".
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    state
+        The state the poses are drawn in.
+    settings
+        The reading's ``endpoints`` and ``start_goal``.
+    rng
+        Advanced by a draw (not by ``fixed``).
+
+    Returns
+    -------
+    tuple of Pose
+        ``(start, goal)``.
+    """
+    if settings.endpoints == "fixed":
+        return scenario.start, scenario.goal
+    from .scenarios import sample_end_pose
+
+    rule: Any = settings.start_goal
+    return (sample_end_pose(scenario, state, rng, "start", rule),
+            sample_end_pose(scenario, state, rng, "goal", rule))
+
+
+def _mincol_candidates(
+    scenario: Scenario, start: WorldState, settings: SearchSettings, rng: np.random.Generator,
+    search: PushSearch, trace: SearchTrace, budget: Budget, depth: int,
+) -> tuple[list[_Candidate], int]:
+    """Repeated shrinking runs (Sec. IV-A), sorted by how much their footprint overlaps.
+
+    Objects under the full-size body at the start or the goal are part of every footprint
+    from them: the shrunk body's RRT-Connect does not avoid them (design §2.5). Later
+    samples start the shrink ladder where the previous one found a path.
+    """
+    ladder = shrink_scales() if settings.shrink else [1.0]
+    checkers: dict[tuple[str, ...], tuple[Callable[[float], CollisionFn], Callable[[float], EdgeFn]]] = {}
+    polys = scenario.polygons(start)
+    out: list[_Candidate] = []
+    first_rung = shrink_steps = 0
+    r = scenario.robot
+    for i in range(settings.samples):
+        q0, q1 = endpoints(scenario, start, settings, rng)
+        ends = shapely.union_all([shapely.Polygon(rectangle(p, r.length, r.width)) for p in (q0, q1)])
+        at_ends = overlapping(scenario, start, ends)
+        if at_ends not in checkers:
+            checkers[at_ends] = _collision_fns_for(scenario, start, at_ends)
+        for_scale, edge_for = checkers[at_ends]
+        sh = shrinking_rrt(
+            q0, q1, collision_fn_for=for_scale, edge_fn_for=edge_for, rng=rng,
+            scales=ladder[first_rung:], max_iterations=settings.rrt_iterations,
+            time_limit=settings.rrt_attempt_time, deadline=budget.deadline, **_rrt_kwargs(scenario, settings),
+        )
+        _record_attempts(trace, i, depth, sh.attempts)
+        if not sh.success:
+            if budget.elapsed() > settings.time_limit:
+                raise BudgetExhausted(f"time limit of {settings.time_limit:g} s reached")
+            continue
+        first_rung = ladder.index(sh.scale)  # later candidates start where this one found a path
+        shrink_steps = max(shrink_steps, first_rung)
+        poses, fp = path_footprint(scenario, sh.path, waypoints=settings.footprint == "waypoints")
+        on = search.overlap(start, search.region(fp))
+        area = sum(fp.intersection(shapely.Polygon(polys[scenario.index(o)])).area for o in on)
+        out.append(_Candidate(i, sh, q0, q1, poses, fp, on, area))
+    out.sort(key=lambda c: (len(c.objects), c.area, c.index))
+    return out, shrink_steps
 
 
 def path_footprint(
     scenario: Scenario, path: Sequence[Pose], step: float = FOOTPRINT_STEP,
-    angle_step: float = FOOTPRINT_ANGLE,
+    angle_step: float = FOOTPRINT_ANGLE, *, waypoints: bool = False,
 ) -> tuple[list[Pose], BaseGeometry]:
-    """The full-size body swept along a robot path: the minimal collision planner's footprint.
+    """The full-size body along a robot path: the minimal collision planner's footprint.
 
-    Paper Sec. IV-A: the full-size robot moved through the path's waypoints.
+    Paper Sec. IV-A: the full-size robot moved through the path's waypoints. Reading
+    ``footprint`` (design §1.1): swept along the path densified to ``step`` and
+    ``angle_step`` (``swept``), or placed at the path's own waypoints only (``waypoints``:
+    "Samples of the discrete start to goal waypoints of the rigid body are inputted as the
+    goal configuration in the push planner").
 
     Parameters
     ----------
@@ -583,13 +688,15 @@ def path_footprint(
         The robot path.
     step, angle_step
         How densely the body is placed along the path (cm, rad).
+    waypoints
+        Place the body at the path's waypoints only.
 
     Returns
     -------
     tuple
         The poses the body was placed at, and their union.
     """
-    poses = densify(tuple(path), step, angle_step)
+    poses = list(path) if waypoints else densify(tuple(path), step, angle_step)
     return poses, swept_body(poses, scenario.robot)
 
 
@@ -693,6 +800,8 @@ def plan_to_dict(result: PlanResult) -> dict[str, Any]:
         "final_obstacles": obstacles_to_list(sc, result.final_state),
         "stats": {k: v for k, v in result.stats.items()},
     }
+    if result.reading:
+        doc["reading"] = dict(result.reading)
     if result.corridor is not None:
         c = result.corridor
         doc["corridor"] = {"center": list(c.center), "angle": c.angle, "length": c.length,

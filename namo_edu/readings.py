@@ -167,3 +167,8 @@ class Reading:
         """
         base = Reading().as_dict()
         return {k: v for k, v in self.as_dict().items() if base.get(k) != v}
+
+
+#: The package's default reading (design §1.1): the one the declared distance to the
+#: paper's Table I picks among those the text allows (docs/readings.md).
+DEFAULT = Reading()

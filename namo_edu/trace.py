@@ -167,6 +167,8 @@ class SearchTrace:
         iterations, both trees, where they met, the path.
     scene : Scenario or None
         The scenario itself.
+    reading : dict
+        The reading of the paper's open points the search ran under (design §1.1).
     """
 
     scenario: str = ""
@@ -177,6 +179,7 @@ class SearchTrace:
     events: list[TraceEvent] = field(default_factory=list)
     rrt: list[dict[str, Any]] = field(default_factory=list)
     scene: Scenario | None = None
+    reading: dict[str, Any] = field(default_factory=dict)
     _state_index: dict[WorldState, int] = field(default_factory=dict, repr=False, compare=False)
 
     # ------------------------------------------------------------------ recording
@@ -378,6 +381,7 @@ class SearchTrace:
             "events": [{"kind": e.kind, **e.data} for e in self.events],
             "rrt": self.rrt,
             "scene": scenario_to_dict(self.scene) if self.scene is not None else None,
+            **({"reading": self.reading} if self.reading else {}),
         }
 
     @classmethod
@@ -413,6 +417,7 @@ class SearchTrace:
             trace.events = [TraceEvent(str(e["kind"]), {k: v for k, v in e.items() if k != "kind"})
                             for e in data["events"]]
             trace.rrt = list(data.get("rrt", []))
+            trace.reading = dict(data.get("reading") or {})
             if data.get("scene") is not None:
                 trace.scene = scenario_from_dict(data["scene"], f"{source}: scene")
         except ScenarioError:

@@ -7,11 +7,16 @@ polygon from ``final_obstacles`` and checks, with its own geometry,
 * the paper's three end-state conditions (Sec. III): (1) no two objects intersect,
   (2) every object is inside the walls, (3) objects are stationary — a fresh simulation of
   the final state, with no pusher, moves nothing;
-* for a straight-line plan, that the corridor is the scenario's path rectangle, inside the
-  room, spans the start and goal zones (first and last 2 cm of x) and is clear;
-* for a plan with a robot path, that the path runs from the start to the goal and the
-  full-size body, densely interpolated along it, touches no final object and stays in the
-  room.
+* for a straight-line plan, that the corridor is the scenario's path rectangle (as wide
+  as the robot under the ``corridor = body`` reading), inside the room, spans the start
+  and goal zones (first and last 2 cm of x) and is clear;
+* for a plan with a robot path, that the path runs from the start to the goal (under the
+  ``endpoints = sampled`` reading: from a pose in the start zone to one in the goal zone)
+  and the full-size body, densely interpolated along it, touches no final object and stays
+  in the room.
+
+Whatever the reading a plan was made under (design §1.1), the robot's motion is checked
+as it is: continuously, at full size.
 """
 
 from __future__ import annotations
@@ -189,6 +194,13 @@ def check_plan_document(data: Any, scenario: Scenario, source: str = "<plan>") -
             _num(center[k], source, f"corridor.center[{k}]")
         for key in ("angle", "length", "width"):
             _num(c.get(key), source, f"corridor.{key}")
+    reading = data.get("reading", {})
+    if not isinstance(reading, dict):
+        raise PlanFileError(source, "reading", "must be an object (the switches of design §1.1)")
+    for key, allowed in (("endpoints", ("fixed", "sampled")), ("corridor", ("path", "body"))):
+        if key in reading and reading[key] not in allowed:
+            raise PlanFileError(source, f"reading.{key}",
+                                f"must be one of {', '.join(allowed)}, got {reading[key]!r}")
     path = data.get("robot_path", [])
     if not isinstance(path, list):
         raise PlanFileError(source, "robot_path", "must be a list of [x, y, theta]")
@@ -317,12 +329,15 @@ def validate_plan(scenario: Scenario, data: dict[str, Any], *, stationary: bool 
         checked.append("condition 3: objects stationary")
     obstacles = [shapely.Polygon(p) for p in polys]
     room = shapely.box(x0, y0, x1, y1)
+    reading = data.get("reading", {})
     if "corridor" in data:
-        problems.extend(_corridor_problems(scenario, data["corridor"], obstacles, room))
+        width = scenario.robot.width if reading.get("corridor") == "body" else scenario.path.width
+        problems.extend(_corridor_problems(scenario, data["corridor"], obstacles, room, width))
         checked.append("corridor clear, in the room, spanning the zones")
         problems.extend(_ends_problems(data["corridor"], data.get("robot_path", [])))
     elif data.get("robot_path"):
-        problems.extend(_path_problems(scenario, data["robot_path"], obstacles, room))
+        sampled = reading.get("endpoints") == "sampled"
+        problems.extend(_path_problems(scenario, data["robot_path"], obstacles, room, sampled))
         checked.append("robot path collision-free at full size")
     if "corridor" not in data and not data.get("robot_path"):
         problems.append("the plan has neither a corridor nor a robot path")
@@ -350,13 +365,13 @@ def _drift(scenario: Scenario, polys: list[list[Point]]) -> str | None:
 
 
 def _corridor_problems(scenario: Scenario, c: dict[str, Any], obstacles: list[shapely.Polygon],
-                       room: shapely.Polygon) -> list[str]:
+                       room: shapely.Polygon, want_width: float) -> list[str]:
     out = []
     cx, cy = float(c["center"][0]), float(c["center"][1])
     angle, length, width = float(c["angle"]), float(c["length"]), float(c["width"])
-    if abs(length - scenario.path.length) > 1e-9 or abs(width - scenario.path.width) > 1e-9:
-        out.append(f"corridor is {length:g} × {width:g} cm, not the scenario's path "
-                   f"{scenario.path.length:g} × {scenario.path.width:g}")
+    if abs(length - scenario.path.length) > 1e-9 or abs(width - want_width) > 1e-9:
+        out.append(f"corridor is {length:g} × {width:g} cm, not the reading's path "
+                   f"{scenario.path.length:g} × {want_width:g}")
     rect = shapely.Polygon(rectangle(Pose(cx, cy, angle), length, width))
     if not room.buffer(1e-9).covers(rect):
         out.append("corridor leaves the room")
@@ -387,13 +402,20 @@ def _ends_problems(c: dict[str, Any], path: list[list[float]]) -> list[str]:
 
 
 def _path_problems(scenario: Scenario, path: list[list[float]], obstacles: list[shapely.Polygon],
-                   room: shapely.Polygon) -> list[str]:
+                   room: shapely.Polygon, sampled: bool = False) -> list[str]:
     out = []
     poses = [Pose(float(x), float(y), float(t)) for x, y, t in path]
     start, goal = scenario.start, scenario.goal
+    x0, _, x1, _ = scenario.room
     for name, want, got in (("start", start, poses[0]), ("goal", goal, poses[-1])):
-        if math.hypot(want.x - got.x, want.y - got.y) > 1e-6 or abs(_wrap(want.theta - got.theta)) > 1e-6:
-            out.append(f"robot path does not {'start' if name == 'start' else 'end'} at the {name} pose")
+        verb = "start" if name == "start" else "end"
+        if sampled:  # reading endpoints = sampled: the plan's own start and goal, in the zones
+            lo, hi = (x0, x0 + ZONE) if name == "start" else (x1 - ZONE, x1)
+            if not lo - 1e-9 <= got.x <= hi + 1e-9:
+                out.append(f"robot path does not {verb} in the {name} zone (x = {got.x:.3f}, "
+                           f"not in [{lo:g}, {hi:g}])")
+        elif math.hypot(want.x - got.x, want.y - got.y) > 1e-6 or abs(_wrap(want.theta - got.theta)) > 1e-6:
+            out.append(f"robot path does not {verb} at the {name} pose")
     r = scenario.robot
     union = shapely.union_all(obstacles)
     shapely.prepare(union)
