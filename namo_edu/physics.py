@@ -11,8 +11,14 @@ as a body with top-down floor friction, and the 1 × 4 cm kinematic pusher ``O_g
 * it is driven along φ at constant velocity ε until
   (1) any object collides with a wall or an object that cannot be pushed (**blocked**),
   (2) ``O_j`` no longer overlaps the region to clear (**cleared**), or
-  (3) the distance cap is reached (**capped**, ours);
+  (3) the distance cap is reached (**capped**, ours; the ``push cap`` reading of design
+  §1.1 can switch it off);
 * then the space is stepped until every body is stationary (the paper's condition 3).
+
+The ``contact rule`` reading (design §1.1, :attr:`PhysicsSettings.contact`) decides what an
+object–object contact does: under ``"chain"`` the push goes on and shoves the other object
+along; under ``"stop"`` the push also ends when ``O_j`` first touches another object, the
+blocking object (Sec. IV-B: "we detect any object O_j that blocks the motion of o13").
 
 Floor friction (design §1): every body is tied to the static body by a ``PivotJoint`` and a
 ``GearJoint`` with ``max_bias = 0`` whose ``max_force`` is the Coulomb friction force
@@ -69,10 +75,23 @@ _TARGET = ffi.new("cpShapeFilter *", (0, _CAT_SOLID | _CAT_TARGET, _ALL))[0]
 _REGION_FILTER = pymunk.ShapeFilter(categories=_CAT_REGION, mask=_CAT_TARGET)
 _IMPULSE_EPS = 1e-9  # a contact that transmits more than this (g·cm/s) is a collision
 _REST_DIST = 0.01  # an object this close to a wall at the start of a push rests against it
+_ALONG = 1e-6  # contact rule "stop": a push with cos(φ, normal) up to this runs along a contact
 
 
 class PushError(NamoError):
     """A push that cannot be simulated: an unknown object, a non-finite angle or distance."""
+
+
+class PhysicsSettingsError(NamoError):
+    """Impossible simulation settings: an unknown contact rule, a cap that is not positive.
+
+    Raised when a :class:`PhysicsSettings` is made; takes the arguments of
+    :class:`~namo_edu.model.NamoError`, the field being the setting's name.
+    """
+
+
+#: The values of the ``contact rule`` reading (design §1.1), today's first.
+CONTACT_RULES = ("chain", "stop")
 
 
 @dataclass(frozen=True, slots=True)
@@ -80,7 +99,8 @@ class PhysicsSettings:
     """Simulation parameters; the defaults are the tested ones.
 
     ``speed`` is the paper's constant pusher velocity ε (cm/s); ``max_distance`` the cap
-    of termination rule (3); ``frame_every`` how many steps between animation frames.
+    of termination rule (3) (None: no cap); ``contact`` the contact rule (design §1.1);
+    ``frame_every`` how many steps between animation frames.
 
     Parameters
     ----------
@@ -99,7 +119,12 @@ class PhysicsSettings:
     density
         Mass per area (g/cm²), equal for all objects (paper Sec. V).
     max_distance
-        The cap (cm) of termination rule (3) for pushes that give none.
+        The cap (cm) of termination rule (3) for pushes that give none. None: reading
+        ``push cap = none`` (design §1.1), no rule (3) — the paper's text has only rules (1)
+        and (2), so a push runs until one of them ends it. A hard safety limit still ends
+        it once the pusher has travelled the room's diagonal plus its own half-diagonal
+        (:meth:`World.safety_limit`): it is then wholly outside the room and can push
+        nothing more, so a push whose object slid off the pusher cannot run forever.
     settle_steps
         At most this many steps after the push for every body to come to rest.
     still_speed
@@ -121,7 +146,24 @@ class PhysicsSettings:
         object–object contacts and stops by rule (1) only at a wall or an object that cannot
         be pushed; ``"stop"``, it also ends when the pushed object first touches another
         object, and that object is the blocking object — one reading of Sec. IV-B, "we
-        detect any object O_j that blocks the motion of o13".
+        detect any object O_j that blocks the motion of o13". See
+        :meth:`World.simulate_push` for how ``"stop"`` treats a contact that exists when
+        the push starts.
+
+    Raises
+    ------
+    PhysicsSettingsError
+        For a ``contact`` other than ``"chain"`` or ``"stop"``, or a ``max_distance`` that
+        is neither None nor a positive number.
+
+    Examples
+    --------
+    >>> PhysicsSettings(contact="stop", max_distance=None).contact
+    'stop'
+    >>> PhysicsSettings(contact="push")
+    Traceback (most recent call last):
+    ...
+    namo_edu.physics.PhysicsSettingsError: PhysicsSettings: contact: must be one of chain, stop, got 'push'
     """
 
     dt: float = 1.0 / 60.0
@@ -131,7 +173,7 @@ class PhysicsSettings:
     contact_friction: float = 0.3
     gravity: float = 981.0
     density: float = 1.0
-    max_distance: float = 10.0
+    max_distance: float | None = 10.0
     settle_steps: int = 240
     still_speed: float = 1e-3
     frame_every: int = 5
@@ -141,6 +183,16 @@ class PhysicsSettings:
     max_penetration: float = 0.0025  # settle until no contact is deeper than this
     moved_tolerance: float = 1e-3  # an object counts as moved beyond this (cm, rad)
     contact: str = "chain"
+
+    def __post_init__(self) -> None:
+        if self.contact not in CONTACT_RULES:
+            raise PhysicsSettingsError("PhysicsSettings", "contact",
+                                       f"must be one of {', '.join(CONTACT_RULES)}, got {self.contact!r}")
+        cap = self.max_distance
+        if cap is not None and (isinstance(cap, bool) or not isinstance(cap, int | float)
+                                or not cap > 0):
+            raise PhysicsSettingsError("PhysicsSettings", "max_distance",
+                                       f"must be a positive distance (cm) or None, got {cap!r}")
 
 
 class World:
@@ -246,6 +298,14 @@ class World:
         self._first_blocker: int | None = None
         self._touched: set[int] = set()
         self._region_contacts = 0
+        # Contact rule "stop" (design §1.1): see _on_stop_pre_solve.
+        self._stop_rule = s.contact == "stop"
+        self._driving = False  # the pusher is driving (not withdrawn yet)
+        self._opening = False  # the first step of a push: contacts found are the start's
+        self._resting: set[int] = set()  # objects O_j touched when the push started
+        self._contact_stop: int | None = None  # the object O_j first touched ("stop")
+        self._unstick: list[tuple[float, float, float]] = []  # (normal, depth) to undo
+        self._push_dir = (1.0, 0.0)  # the push direction φ as a unit vector
         self._region: BaseGeometry | None = None
         self._region_shapes: list[pymunk.Poly] = []
         self._install_handlers()
@@ -275,7 +335,11 @@ class World:
             on(t, _IMMOVABLE, begin=self._on_rest_begin, post_solve=self._on_wall_solve)
         for a in (_PUSHED, _PUSHED_REST):
             for b in (_OBJ, _OBJ_REST):
-                on(a, b, begin=self._on_touch_begin, post_solve=self._on_pushed_solve)
+                if self._stop_rule:  # contact rule "stop" (design §1.1)
+                    on(a, b, begin=self._on_stop_begin, pre_solve=self._on_stop_pre_solve,
+                       post_solve=self._on_pushed_solve)
+                else:
+                    on(a, b, begin=self._on_touch_begin, post_solve=self._on_pushed_solve)
             on(a, _REGION, begin=self._on_region_begin, separate=self._on_region_separate)
         for a in (_OBJ, _OBJ_REST):
             for b in (_OBJ, _OBJ_REST):
@@ -315,6 +379,57 @@ class World:
                 other = self._index(shape)
                 if other is not None and other != self._pushed and not self._hit_wall:
                     self._first_blocker = other
+
+    def _on_stop_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        self._on_touch_begin(arbiter, space, data)
+        if not self._opening:  # a contact made after the start: no longer a resting one
+            for shape in arbiter.shapes:
+                i = self._index(shape)
+                if i is not None and i != self._pushed:
+                    self._resting.discard(i)
+
+    def _on_stop_pre_solve(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
+        """Contact rule "stop": end the push where ``O_j`` first touches another object.
+
+        Sec. IV-B, "we detect any object O_j that blocks the motion of o13". Called before
+        a contact of ``O_j`` with another object is solved, while the pusher drives:
+
+        * a contact made during the push ends it at once: that object is the blocking
+          object; the contact is not solved in that step (no impulse passes through it),
+          and the overlap the step made is recorded, so that ``O_j`` can be left just
+          touching the blocking object;
+        * a contact that existed when the push started (the objects rest against each
+          other) ends it the same way only if the push direction φ points into it (has a
+          component along the contact normal towards the other object) — as an object
+          resting against a wall stops a push under rule (1) only once it is pushed into
+          it. A push along it or away from it goes on, and the contact is solved as usual.
+
+        Once the pusher is withdrawn every contact is solved again: the world settles as
+        after any stop.
+        """
+        if not self._driving:
+            arbiter.process_collision = True  # settling: solve it as any other contact
+            return
+        a, b = arbiter.shapes
+        other, sign = self._index(b), 1.0  # the normal points from shapes[0] to shapes[1]
+        if other == self._pushed or other is None:
+            other, sign = self._index(a), -1.0
+        if other is None:
+            return
+        cps = arbiter.contact_point_set
+        nx, ny = sign * cps.normal.x, sign * cps.normal.y  # O_j -> other
+        if self._opening:
+            self._resting.add(other)
+        if other in self._resting:
+            ux, uy = self._push_dir
+            if ux * nx + uy * ny <= _ALONG:
+                return  # pushed along it or away from it: the contact blocks nothing
+        arbiter.process_collision = False  # while the pusher drives: no impulse through it
+        if self._contact_stop is None:
+            self._contact_stop = other
+        depth = max((-p.distance for p in cps.points), default=0.0)
+        if depth > 0.0:
+            self._unstick.append((nx, ny, depth))
 
     def _on_region_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
         self._region_contacts += 1
@@ -494,6 +609,24 @@ class World:
 
     # ------------------------------------------------------------------ the push
 
+    @property
+    def safety_limit(self) -> float:
+        """The longest push (cm) when no cap applies (reading ``push cap = none``, design §1.1).
+
+        The room's diagonal, plus the pusher's half-diagonal, plus 1 cm: the pusher starts
+        inside the room, so after that far it lies wholly outside the room and can push
+        nothing any more. Such a push ends ``capped``.
+
+        Examples
+        --------
+        >>> from namo_edu import scenarios
+        >>> round(World(scenarios.fig3_scene()).safety_limit, 2)  # 19 × 8 cm room
+        23.68
+        """
+        x0, y0, x1, y1 = self.scenario.room
+        p = self.scenario.pusher
+        return math.hypot(x1 - x0, y1 - y0) + 0.5 * math.hypot(p.depth, p.width) + 1.0
+
     def simulate_push(
         self, state: WorldState, push: Push, region: BaseGeometry | None = None
     ) -> PushOutcome:
@@ -509,12 +642,30 @@ class World:
         withdrawn while every body comes to rest. An object that does not overlap
         ``region`` at all is ``cleared`` at once, with no simulation.
 
+        With no cap (``push.max_distance`` is ``math.inf``, or it is None and the
+        settings' ``max_distance`` is None) there is no rule (3): the push runs until
+        rule (1) or (2), or — with no region — until rule (1); only the
+        :attr:`safety_limit` (the pusher has left the room) ends it ``capped``.
+
+        Under the contact rule ``"stop"`` (design §1.1; Sec. IV-B, "we detect any object
+        O_j that blocks the motion of o13") the push is also **blocked** when ``O_j`` first
+        touches another object, which is then the blocking object. The pusher stops
+        driving at that step; the contact is not solved in it, and ``O_j`` is moved back
+        out of the overlap that step made, so it ends just touching the blocking object,
+        whatever its speed; then every body settles as after any stop (``O_j`` keeps its
+        momentum, so the blocking object may be nudged by a few hundredths of a cm). An
+        object ``O_j`` already touches when the push starts (a settled contact, resting
+        against it) stops the push only once ``O_j`` moves into it — sliding along it or
+        away from it goes on — as rule (1) treats an object resting against a wall.
+        Contacts of the pusher itself, and between other objects, never stop a push.
+
         Parameters
         ----------
         state
             The state to push from; it is restored into the space first.
         push
-            The object, the direction φ (rad) and an optional distance cap (cm).
+            The object, the direction φ (rad) and an optional distance cap (cm; None: the
+            settings' ``max_distance``; ``math.inf``: no cap).
         region
             The region to clear, or None.
 
@@ -527,9 +678,9 @@ class World:
         Raises
         ------
         PushError
-            If the push names no object of the scenario, or its angle or distance cap is
-            not finite (or the cap not positive). A fixed object is not an error: its push
-            is ``infeasible``.
+            If the push names no object of the scenario, its angle is not finite, or its
+            distance cap is not positive. A fixed object is not an error: its push is
+            ``infeasible``.
         """
         s = self.settings
         sc = self.scenario
@@ -538,8 +689,10 @@ class World:
         except KeyError:
             raise PushError("push", "object", f"no object named {push.object!r} in {sc.name!r}") from None
         cap = s.max_distance if push.max_distance is None else push.max_distance
-        if not (cap > 0 and math.isfinite(cap)):
-            raise PushError("push", "distance", f"must be positive and finite, got {cap!r}")
+        if cap is not None and not cap > 0:  # NaN too
+            raise PushError("push", "distance", f"must be positive (math.inf: no cap), got {cap!r}")
+        if cap == math.inf:
+            cap = None  # no rule (3): design §1.1, reading "push cap = none"
         if not math.isfinite(push.angle):
             raise PushError("push", "angle", f"must be finite, got {push.angle!r}")
         self.steps_taken = 0
@@ -575,22 +728,32 @@ class World:
         self._first_blocker = None
         self._touched = {j}
         self._region_contacts = 0
+        self._contact_stop = None
+        self._resting = set()
+        self._unstick = []
+        self._push_dir = (math.cos(push.angle), math.sin(push.angle))
 
         pusher = self._pusher
         pusher.angle = phi
         pusher.position = (start.x, start.y)
         pusher.velocity = (ux * s.speed, uy * s.speed)
         step_len = s.speed * s.dt
-        n_max = max(1, math.ceil(cap / step_len - 1e-9))
+        limit = self.safety_limit if cap is None else cap
+        n_max = max(1, math.ceil(limit / step_len - 1e-9))
         frames: list[Frame] = [self._frame(0.0, start)]
         status: PushStatus = "capped"
         n = 0
         cspace, dt = self._cspace, s.dt
+        self._driving = self._opening = True
         while n < n_max:
             lib.cpSpaceStep(cspace, dt)  # Space.step without pymunk's add/remove queue
             n += 1
+            self._opening = False
             if self._hit_wall:
                 status = "blocked"  # Sec. IV-B: termination (1)
+                break
+            if self._contact_stop is not None:
+                status = "blocked"  # contact rule "stop" (design §1.1): O_j touched an object
                 break
             if region is not None and self._region_contacts <= 0:
                 status = "cleared"  # Sec. IV-B: termination (2), O_j ∩ footprint = ∅
@@ -598,7 +761,23 @@ class World:
             if n % s.frame_every == 0:
                 d = n * step_len
                 frames.append(self._frame(n * s.dt, Pose(start.x + ux * d, start.y + uy * d, phi)))
-        distance = min(cap, n * step_len)
+        self._driving = False
+        if self._contact_stop is not None:
+            # Contact rule "stop": O_j comes to rest just touching the blocking object —
+            # out of the overlap the last step made, not sliding on into it.
+            body = self._body_ptrs[j]
+            p = lib.cpBodyGetPosition(body)
+            px, py = p.x, p.y
+            for nx, ny, depth in self._unstick:
+                px, py = px - nx * depth, py - ny * depth
+            lib.cpBodyUpdatePosition(body, 0.0)  # clears the bias velocities
+            lib.cpBodySetVelocity(body, self._zero)
+            lib.cpBodySetAngularVelocity(body, 0.0)
+            lib.cpBodySetPosition(body, (px, py))
+        distance = min(limit, n * step_len)
+        if self._unstick:  # the pusher's travel when O_j touched the blocking object
+            distance = max(0.0, distance - sum(depth * max(0.0, nx * ux + ny * uy)
+                                               for nx, ny, depth in self._unstick))
         end_pusher = Pose(start.x + ux * distance, start.y + uy * distance, phi)
         if frames[-1].t != n * s.dt:  # a capped push may have just recorded this step
             frames.append(self._frame(n * s.dt, end_pusher))
@@ -639,7 +818,9 @@ class World:
         self._last = (state, touched)
         frames.append(self._frame(self.steps_taken * s.dt, None))
         blocking: str | None = None
-        if self._first_blocker is not None:
+        if self._contact_stop is not None:
+            blocking = sc.obstacles[self._contact_stop].name
+        elif self._first_blocker is not None:
             blocking = sc.obstacles[self._first_blocker].name
         elif status == "blocked":
             blocking = "wall"
