@@ -37,7 +37,7 @@ import shapely
 from shapely.geometry.base import BaseGeometry
 
 from .geometry import push_sweep
-from .model import AREA_EPS, NamoError, Point, Push, PushOutcome, Scenario, WorldState
+from .model import AREA_EPS, NamoError, Point, Push, PushOutcome, Room, Scenario, WorldState
 from .trace import SearchTrace, TraceNode
 
 SimulateFn = Callable[[WorldState, Push, BaseGeometry | None], PushOutcome]
@@ -90,7 +90,9 @@ class SearchSettings:
     push_distance
         The distance cap of one push (cm), termination rule (3); None: no cap, so a push
         ends by rules (1) and (2) only (the paper's text has no cap; reading ``push cap``,
-        design §1.1).
+        design §1.1). The search then asks the simulation for pushes with
+        ``max_distance=math.inf``, and its pruning and Level-2 sweeps look as far as the
+        object can go before a wall (:meth:`PushSearch.reach`).
     rrt_iterations
         RRT-Connect iterations per attempt of the shrinking loop.
     rrt_attempt_time
@@ -500,20 +502,62 @@ class PushSearch:
             return out, True
         self.budget.spend_push()
         t0 = time.perf_counter()
-        out = self.simulate_fn(state, Push(obj, self.angles[k], self.settings.push_distance),
+        cap = self.settings.push_distance
+        # No cap (reading "push cap = none", design §1.1): math.inf asks the simulation
+        # for no rule (3), whatever its own default.
+        out = self.simulate_fn(state, Push(obj, self.angles[k], math.inf if cap is None else cap),
                                self._regions[region])
         self.budget.physics_time += time.perf_counter() - t0
         self._cache[key] = out
         return out, False
 
+    def reach(self, state: WorldState, obj: str, angle: float) -> float:
+        """The longest push of ``obj`` along ``angle`` the search considers (cm).
+
+        The push cap (``settings.push_distance``, rule 3); with no cap (reading
+        ``push cap = none``, design §1.1), how far the object can translate along
+        ``angle`` before it meets a wall — rule (1) ends every push there at the latest.
+
+        Parameters
+        ----------
+        state
+            The object poses.
+        obj
+            The object's name.
+        angle
+            The push direction φ (rad).
+
+        Returns
+        -------
+        float
+            The distance (cm), ≥ 0.
+
+        Examples
+        --------
+        >>> from namo_edu import scenarios
+        >>> scene = scenarios.fig3_scene()  # o13 spans x 4.75 … 7.25 in a 19 cm wide room
+        >>> def no_physics(state, push, region):
+        ...     raise AssertionError("no push is simulated here")
+        >>> search = PushSearch(scene, no_physics, SearchSettings(push_distance=None),
+        ...                     SearchTrace(), Budget(10.0, 100))
+        >>> round(search.reach(scene.initial_state(), "o13", 0.0), 6)
+        11.75
+        """
+        cap = self.settings.push_distance
+        if cap is not None:
+            return cap
+        return free_travel(self._polygon(state, obj), angle, self.scenario.room)
+
     def _can_leave(self, state: WorldState, obj: str, angle: float, region: int) -> bool:
         """Could the object leave the region along ``angle`` if nothing were in its way?"""
         geom = self._regions[region]
         poly = shapely.Polygon(self._polygon(state, obj))
-        cap = self.settings.push_distance
+        cap = self.reach(state, obj, angle)
+        # Samples 1.25 cm apart (8 over the paper's 10 cm cap); more over a longer reach.
+        steps = 8 if self.settings.push_distance is not None else max(8, math.ceil(cap / 1.25))
         ux, uy = math.cos(angle), math.sin(angle)
-        for j in range(1, 9):
-            t = cap * j / 8
+        for j in range(1, steps + 1):
+            t = cap * j / steps
             moved = shapely.affinity.translate(poly, ux * t, uy * t)
             if not geom.intersects(moved) or geom.intersection(moved).area <= AREA_EPS:
                 return True
@@ -690,7 +734,8 @@ class PushSearch:
                 sweep = self._sweeps.get(skey)
                 if sweep is None:
                     geom = push_sweep(self._polygon(task.start, task.obj), angle,
-                                      self._regions[task.region], self.settings.push_distance)
+                                      self._regions[task.region],
+                                      self.reach(task.start, task.obj, angle))
                     sweep = self.region(geom)
                     self._sweeps[skey] = sweep
                 queue.append(_Task(node.id, blocker, sweep, task.start,
@@ -698,6 +743,48 @@ class PushSearch:
                                    task.chain))
                 trace.emit("queued", node=node.id, object=blocker, level=task.level + 1)
         return None
+
+
+def free_travel(vertices: Sequence[Point], angle: float, room: Room) -> float:
+    """How far a polygon can translate along ``angle`` before it meets a wall of ``room``.
+
+    The longest push along ``angle`` when the push has no distance cap: termination rule
+    (1) ends it at the wall at the latest (Sec. IV-B; reading ``push cap = none``, design
+    §1.1).
+
+    Parameters
+    ----------
+    vertices
+        The polygon (cm), inside the room.
+    angle
+        The direction (rad).
+    room
+        ``(xmin, ymin, xmax, ymax)`` (cm).
+
+    Returns
+    -------
+    float
+        The distance (cm), ≥ 0.
+
+    Examples
+    --------
+    >>> square, room = [(1.0, 1.0), (3.0, 1.0), (3.0, 3.0), (1.0, 3.0)], (0.0, 0.0, 10.0, 5.0)
+    >>> free_travel(square, 0.0, room), free_travel(square, math.pi / 2, room)
+    (7.0, 2.0)
+    """
+    x0, y0, x1, y1 = room
+    ux, uy = math.cos(angle), math.sin(angle)
+    best = math.inf
+    for x, y in vertices:
+        if ux > 1e-12:
+            best = min(best, (x1 - x) / ux)
+        elif ux < -1e-12:
+            best = min(best, (x0 - x) / ux)
+        if uy > 1e-12:
+            best = min(best, (y1 - y) / uy)
+        elif uy < -1e-12:
+            best = min(best, (y0 - y) / uy)
+    return max(0.0, best)
 
 
 def _polygons(geom: BaseGeometry) -> list[list[Point]]:
