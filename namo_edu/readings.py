@@ -144,7 +144,7 @@ class Reading:
 
         return paper_room(clutter, seed, layout=self.layout,  # type: ignore[arg-type]
                           jitter=self.jitter if self.layout == "jittered" else None,
-                          start_goal=self.start_goal)
+                          start_goal=self.start_goal)  # type: ignore[arg-type]
 
     def as_dict(self) -> dict[str, Any]:
         """Every switch and its value, plain JSON data (recorded in plan files and rows).

@@ -2,9 +2,11 @@
 
 :func:`paper_room` builds the room of the paper's experiments (Sec. V) as design §1
 decides: a 19 × 38 cm room (x is the 19 cm travel axis), 20 squares of side
-``√(c·A/20)`` for clutter ``c``, either on a 4 (x) × 5 (y) grid (``layout="grid"``) or
+``√(c·A/20)`` for clutter ``c``, either on a 4 (x) × 5 (y) grid (``layout="grid"``), on
+that grid with every square offset inside its cell in x and y (``layout="jittered"``), or
 scattered at random without overlaps (``layout="scatter"``); start and goal poses drawn in
-the first and last 2 cm of x (Sec. III).
+the first and last 2 cm of x (Sec. III) by :func:`sample_end_pose`. The layout and the
+start/goal rule are readings of the paper (design §1.1).
 
 :func:`fig3_scene` and :func:`fig4_scene` mirror the paper's Figs. 3 and 4: two objects on
 the straight path, each cleared by one Level-1 push; and one object that cannot leave the
@@ -20,7 +22,7 @@ import numpy as np
 import shapely
 
 from .geometry import CollisionChecker
-from .model import Obstacle, Pose, Room, Scenario, ScenarioError, polygons_overlap, rectangle
+from .model import Obstacle, Pose, Room, Scenario, ScenarioError, WorldState, polygons_overlap, rectangle
 
 #: The clutter levels of the paper's experiments (Sec. V, Table I), as fractions.
 PAPER_CLUTTER = (0.18, 0.37, 0.43, 0.49, 0.56)
@@ -29,7 +31,15 @@ PAPER_ROOM: Room = (0.0, 0.0, 19.0, 38.0)
 ZONE = 2.0  # start/goal zones: the first and last 2 cm of x (Sec. III)
 GAP = 0.02  # smallest gap between objects, and between objects and walls (cm)
 
-Layout = Literal["grid", "scatter"]
+Layout = Literal["grid", "scatter", "jittered"]
+#: The layouts of :func:`paper_room` (reading ``layout``, design §1.1), today's first.
+LAYOUTS: tuple[Layout, ...] = ("grid", "scatter", "jittered")
+StartGoal = Literal["free", "room"]
+#: The start/goal rules of :func:`sample_end_pose` (reading ``start / goal``, design §1.1).
+START_GOAL_RULES: tuple[StartGoal, ...] = ("free", "room")
+Zone = Literal["start", "goal"]
+#: A jittered grid's amplitude when ``paper_room(layout="jittered", jitter=None)``.
+DEFAULT_JITTER = 0.5
 
 
 def square_side(clutter: float, n_objects: int = 20, room: Room = PAPER_ROOM) -> float:
@@ -65,8 +75,9 @@ def paper_room(
     seed: int = 0,
     *,
     layout: Layout = "grid",
-    jitter: tuple[float, float] = (0.5, 0.0),
+    jitter: float | tuple[float, float] | None = None,
     rotation: float = 0.0,
+    start_goal: StartGoal = "free",
     name: str | None = None,
 ) -> Scenario:
     """The paper's experiment room (Sec. V) at ``clutter`` (object area / room area).
@@ -78,19 +89,30 @@ def paper_room(
     seed
         Seeds every random choice (jitter, rotation, scatter, start and goal).
     layout
-        ``"grid"``: one square per cell of a 4 (x) × 5 (y) grid, offset inside its cell by
-        ``jitter`` (fractions of the cell's slack in x and y). The default jitters x by half
-        the slack and keeps the rows aligned: the free bands between rows then turn the
-        full-size body at 18 % only, the paper's RRT-Connect column (design §1), and a
-        square keeps enough room from a side wall for the 4 cm pusher to push it along the
-        wall ("near evenly distributed", Sec. V). ``"scatter"``: the grid
-        shaken at random (Monte-Carlo moves that keep every square inside the room and off
-        the others), so no straight band stays free.
+        Reading ``layout`` of design §1.1, for the paper's "20 squares that are near evenly
+        distributed throughout the room" (Sec. V). ``"grid"``: one square per cell of a
+        4 (x) × 5 (y) grid, offset inside its cell by ``jitter`` (fractions of the cell's
+        slack in x and y). The default jitters x by half the slack and keeps the rows
+        aligned: the free bands between rows then turn the full-size body at 18 % only, the
+        paper's RRT-Connect column (design §1), and a square keeps enough room from a side
+        wall for the 4 cm pusher to push it along the wall. ``"jittered"``: the same grid,
+        each square offset uniformly inside its cell by the amplitude ``jitter`` = A in
+        both x and y (A = 0: the aligned grid; A = 1: a square may go anywhere in its cell);
+        by default A = 0.5. ``"scatter"``: the grid shaken at random (Monte-Carlo moves that
+        keep every square inside the room and off the others), so no straight band stays
+        free.
     jitter
-        ``(x, y)`` fractions in [0, 1] of each grid cell's slack by which a square may be
-        offset at random inside its cell (see ``layout``); the default ``(0.5, 0.0)``.
+        How far a square may be offset at random inside its grid cell, as fractions in
+        [0, 1] of the cell's slack: a number A means (A, A); a pair means (x, y). None:
+        the layout's default — ``(0.5, 0.0)`` for ``"grid"`` and ``"scatter"`` (whose
+        shaking starts from that grid), ``(0.5, 0.5)`` for ``"jittered"``.
     rotation
         Each square turns by a uniform angle in ``[-rotation, rotation]`` (rad).
+    start_goal
+        Reading ``start / goal`` of design §1.1, the rule of :func:`sample_end_pose`:
+        ``"free"``, a pose whose full-size body touches no object where one exists (else
+        one whose centre is free); ``"room"``, any pose whose body fits in the room (Sec.
+        III: "only valid if … the rigid body … fits within the rectangle").
     name
         The scenario's name; by default ``paper_room-<layout>-c<clutter %>-s<seed>``.
 
@@ -98,29 +120,35 @@ def paper_room(
     -------
     Scenario
         The room with squares ``o1`` … ``o20``, a start pose in the first 2 cm of x and a
-        goal pose in the last 2 cm (paper Sec. III): where one exists, a pose at which the
-        full-size body touches no object; else one whose centre is free (design §1).
+        goal pose in the last 2 cm (paper Sec. III), drawn by ``start_goal``'s rule.
 
     Raises
     ------
     ScenarioError
-        For ``clutter`` outside (0, 0.6], an unknown ``layout``, ``jitter`` outside [0, 1],
-        ``rotation`` outside [0, π], or a room where no start or goal pose fits the body.
+        For ``clutter`` outside (0, 0.6], an unknown ``layout`` or ``start_goal``,
+        ``jitter`` outside [0, 1], ``rotation`` outside [0, π], or a room where no start or
+        goal pose fits the body.
 
     Examples
     --------
     >>> scene = paper_room(0.37, seed=1)
     >>> len(scene.obstacles), round(scene.clutter, 3)
     (20, 0.37)
+    >>> aligned = paper_room(0.37, seed=1, layout="jittered", jitter=0.0)
+    >>> sorted({round(o.centroid[0], 6) for o in aligned.obstacles})  # the cell centres
+    [2.375, 7.125, 11.875, 16.625]
     """
     if not 0.0 < clutter <= 0.6:
         raise ScenarioError("paper_room", "clutter", f"must be in (0, 0.6], got {clutter!r}")
-    if layout not in ("grid", "scatter"):
-        raise ScenarioError("paper_room", "layout", f"must be 'grid' or 'scatter', got {layout!r}")
-    if not all(0.0 <= j <= 1.0 for j in jitter):
-        raise ScenarioError("paper_room", "jitter", f"fractions must be in [0, 1], got {jitter!r}")
+    if layout not in LAYOUTS:
+        raise ScenarioError("paper_room", "layout",
+                            f"must be one of {', '.join(LAYOUTS)}, got {layout!r}")
+    jx, jy = _jitter_pair(jitter, layout)
     if not 0.0 <= rotation <= math.pi:
         raise ScenarioError("paper_room", "rotation", f"must be in [0, π], got {rotation!r}")
+    if start_goal not in START_GOAL_RULES:
+        raise ScenarioError("paper_room", "start_goal",
+                            f"must be one of {', '.join(START_GOAL_RULES)}, got {start_goal!r}")
     rng = np.random.default_rng(seed)
     room = PAPER_ROOM
     x0, y0, x1, y1 = room
@@ -133,8 +161,8 @@ def paper_room(
         for i in range(nx):
             ang = float(rng.uniform(-rotation, rotation)) if rotation else 0.0
             ext = _half_extent(side, ang)
-            sx = max(0.0, cw / 2 - ext - GAP) * jitter[0]
-            sy = max(0.0, ch / 2 - ext - GAP) * jitter[1]
+            sx = max(0.0, cw / 2 - ext - GAP) * jx
+            sy = max(0.0, ch / 2 - ext - GAP) * jy
             if ext + GAP > min(cw, ch) / 2:
                 ang, ext, sx, sy = 0.0, side / 2, 0.0, 0.0  # a turned square would leave its cell
             cx = x0 + (i + 0.5) * cw + float(rng.uniform(-sx, sx))
@@ -149,9 +177,26 @@ def paper_room(
     )
     tag = name or f"paper_room-{layout}-c{round(clutter * 100)}-s{seed}"
     probe = Scenario(tag, room, obstacles, Pose(0, 0), Pose(0, 0))
-    start = _sample_end_pose(probe, rng, x0, x0 + ZONE)
-    goal = _sample_end_pose(probe, rng, x1 - ZONE, x1)
+    state = probe.initial_state()
+    start = sample_end_pose(probe, state, rng, "start", start_goal)
+    goal = sample_end_pose(probe, state, rng, "goal", start_goal)
     return Scenario(tag, room, obstacles, start, goal)
+
+
+def _jitter_pair(jitter: float | tuple[float, float] | None, layout: str) -> tuple[float, float]:
+    """``paper_room``'s ``jitter`` as (x, y) fractions, checked."""
+    if jitter is None:
+        return (DEFAULT_JITTER, DEFAULT_JITTER) if layout == "jittered" else (0.5, 0.0)
+    if isinstance(jitter, int | float) and not isinstance(jitter, bool):
+        pair = (float(jitter), float(jitter))
+    elif (isinstance(jitter, tuple | list) and len(jitter) == 2
+          and all(isinstance(v, int | float) and not isinstance(v, bool) for v in jitter)):
+        pair = (float(jitter[0]), float(jitter[1]))
+    else:
+        raise ScenarioError("paper_room", "jitter", f"must be a number or an (x, y) pair, got {jitter!r}")
+    if not all(0.0 <= v <= 1.0 for v in pair):
+        raise ScenarioError("paper_room", "jitter", f"fractions must be in [0, 1], got {jitter!r}")
+    return pair
 
 
 def _half_extent(side: float, angle: float) -> float:
@@ -188,11 +233,111 @@ def _scatter(
             polys[k] = rectangle(Pose(cx, cy, angles[k]), side, side)
 
 
-def _sample_end_pose(
-    scene: Scenario, rng: np.random.Generator, xlo: float, xhi: float, batch: int = 4000,
-    batches: int = 25,
+def sample_end_pose(
+    scene: Scenario, state: WorldState, rng: np.random.Generator, zone: Zone,
+    rule: StartGoal = "free",
 ) -> Pose:
-    """A start or goal pose with x in [xlo, xhi], any y and θ, the body inside the room.
+    """A start or goal pose drawn in its zone: x in the first (start) or last (goal) 2 cm.
+
+    Paper Sec. III: "The start and goal position are sampled with the bounds of the
+    rectangle (the room). The samples are allowed anywhere on the y-axis, however only
+    within the first 2 cm (start positions) and the last 2 cm of the x-axis (goal
+    positions). Also the sample is only valid if … the rigid body (for the minimal
+    collision planner) fits within the rectangle." Any heading θ. The pose's centre lies in
+    the zone, and the full-size robot body at the pose lies inside the room. Planners may
+    call this once per footprint sample (reading ``endpoints = sampled``, design §1.1).
+
+    Parameters
+    ----------
+    scene
+        The room and the robot's size (and the objects, for ``"free"``).
+    state
+        The object poses the ``"free"`` rule keeps clear of.
+    rng
+        The random generator; every draw advances it.
+    zone
+        ``"start"`` (x in the first 2 cm) or ``"goal"`` (x in the last 2 cm).
+    rule
+        Reading ``start / goal`` (design §1.1). ``"free"``: prefer a pose whose full-size
+        body touches no object; where none exists, look around the poses that overlap
+        least, else take one whose centre is free (the rooms of :func:`paper_room` so far).
+        ``"room"``: the paper's words and nothing else — a pose drawn uniformly among those
+        whose body fits in the room. Its body may overlap objects, and even its centre may
+        lie inside one: the minimal collision planner counts the objects under the
+        full-size body at the start and goal as part of its footprint and pushes them off;
+        a planner that cannot push (``rrt``) fails from such a pose, as it would in the
+        paper.
+
+    Returns
+    -------
+    Pose
+        The pose (cm, rad).
+
+    Raises
+    ------
+    ScenarioError
+        For an unknown ``zone`` or ``rule``, a state of another scenario, or a room where
+        no pose in the zone fits the body.
+
+    Examples
+    --------
+    >>> scene = fig3_scene()
+    >>> rng = np.random.default_rng(0)
+    >>> q = sample_end_pose(scene, scene.initial_state(), rng, "goal", "room")
+    >>> bool(17.0 <= q.x <= 19.0)
+    True
+    """
+    if zone not in ("start", "goal"):
+        raise ScenarioError(scene.name, "zone", f"must be 'start' or 'goal', got {zone!r}")
+    if rule not in START_GOAL_RULES:
+        raise ScenarioError(scene.name, "start_goal",
+                            f"must be one of {', '.join(START_GOAL_RULES)}, got {rule!r}")
+    if len(state.poses) != len(scene.obstacles):
+        raise ScenarioError(scene.name, "state", f"has {len(state.poses)} poses for "
+                            f"{len(scene.obstacles)} objects")
+    x0, _, x1, _ = scene.room
+    xlo, xhi = (x0, x0 + ZONE) if zone == "start" else (x1 - ZONE, x1)
+    if rule == "free":
+        return _free_end_pose(scene, state, rng, xlo, xhi)
+    return _room_end_pose(scene, rng, xlo, xhi)
+
+
+def _room_end_pose(
+    scene: Scenario, rng: np.random.Generator, xlo: float, xhi: float, batch: int = 512,
+    batches: int = 200,
+) -> Pose:
+    """The ``"room"`` rule of :func:`sample_end_pose`: uniform over the poses that fit.
+
+    Rejection sampling: x uniform in [xlo, xhi], y uniform across the room, θ uniform in
+    [−π, π); the first pose whose body lies inside the room is taken, so the pose is
+    uniform over the valid set.
+    """
+    x0, y0, x1, y1 = scene.room
+    r = scene.robot
+    grid = np.linspace(-math.pi, math.pi, 3601)
+    gx = 0.5 * (r.length * np.abs(np.cos(grid)) + r.width * np.abs(np.sin(grid)))
+    gy = 0.5 * (r.length * np.abs(np.sin(grid)) + r.width * np.abs(np.cos(grid)))
+    if not np.any((np.maximum(xlo, x0 + gx) <= np.minimum(xhi, x1 - gx)) & (2 * gy <= y1 - y0)):
+        raise ScenarioError(scene.name, "start/goal", "no pose in the zone fits the robot in the room")
+    for _ in range(batches):
+        xs = rng.uniform(xlo, xhi, size=batch)
+        ys = rng.uniform(y0, y1, size=batch)
+        th = rng.uniform(-math.pi, math.pi, size=batch)
+        c, s = np.abs(np.cos(th)), np.abs(np.sin(th))
+        ex = 0.5 * (r.length * c + r.width * s)
+        ey = 0.5 * (r.length * s + r.width * c)
+        fits = np.flatnonzero((xs - ex >= x0) & (xs + ex <= x1) & (ys - ey >= y0) & (ys + ey <= y1))
+        if fits.size:
+            k = fits[0]
+            return Pose(float(xs[k]), float(ys[k]), float(th[k]))
+    raise ScenarioError(scene.name, "start/goal", "no pose in the zone fits the robot in the room")
+
+
+def _free_end_pose(
+    scene: Scenario, state: WorldState, rng: np.random.Generator, xlo: float, xhi: float,
+    batch: int = 4000, batches: int = 25,
+) -> Pose:
+    """The ``"free"`` rule of :func:`sample_end_pose`, for x in [xlo, xhi].
 
     Prefers a pose whose full-size body touches no object; where none exists, one whose
     centre is free (design §1). Headings are drawn only where the body can fit in the zone
@@ -207,8 +352,8 @@ def _sample_end_pose(
     ok = np.flatnonzero(hi >= lo)
     if ok.size == 0:
         raise ScenarioError(scene.name, "start/goal", "no pose in the zone fits the robot in the room")
-    checker = CollisionChecker(scene, scene.initial_state())
-    objects = shapely.union_all([shapely.Polygon(o.vertices) for o in scene.obstacles])
+    checker = CollisionChecker(scene, state)
+    objects = shapely.union_all([shapely.Polygon(v) for v in scene.polygons(state)])
     fallback: list[tuple[float, float, float]] = []
     for _ in range(batches):
         k = ok[rng.integers(ok.size, size=batch)]
