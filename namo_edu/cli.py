@@ -84,8 +84,11 @@ def cmd_scenario(args: argparse.Namespace) -> int:
     Parameters
     ----------
     args
-        The parsed options: ``clutter``, ``seed``, ``layout``, ``jitter``, ``rotation``,
-        ``scene`` and ``output``.
+        The parsed options: ``clutter``, ``seed``, ``layout`` (``grid``, ``scatter`` or
+        ``jittered``: reading ``layout``, design §1.1), ``jitter`` (an amplitude ``A`` or
+        ``x,y`` fractions; the layout's default if not given), ``rotation``,
+        ``start_goal`` (``free`` or ``room``: reading ``start / goal``), ``scene`` and
+        ``output``. The file records none of the readings (it stays ``scenario@1``).
 
     Returns
     -------
@@ -105,10 +108,9 @@ def cmd_scenario(args: argparse.Namespace) -> int:
     if args.scene:
         scene = scenarios.TEACHING_SCENES[args.scene]()
     else:
-        jitter = _floats(args.jitter, "--jitter", 2)
         scene = scenarios.paper_room(
             _clutter(args.clutter), args.seed, layout=args.layout,
-            jitter=(jitter[0], jitter[1]), rotation=args.rotation,
+            jitter=_jitter(args.jitter), rotation=args.rotation, start_goal=args.start_goal,
         )
     try:
         save_scenario(scene, out)
@@ -119,8 +121,10 @@ def cmd_scenario(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _simulate(scene: Scenario, obj: str, angle: float, distance: float | None) -> PushOutcome:
-    from .physics import World
+def _simulate(scene: Scenario, obj: str, angle: float, cap: float | None,
+              contact: str = "chain") -> PushOutcome:
+    """One push from the initial state with the cap ``cap`` (cm; None: no cap) and ``contact``."""
+    from .physics import PhysicsSettings, World
 
     if obj not in scene.names:
         raise UsageError(
@@ -128,9 +132,33 @@ def _simulate(scene: Scenario, obj: str, angle: float, distance: float | None) -
         )
     if not math.isfinite(angle):
         raise UsageError(scene.name, "--angle", f"must be a finite number of radians, got {angle!r}")
-    if distance is not None and not (math.isfinite(distance) and distance > 0):
-        raise UsageError(scene.name, "--distance", f"must be a positive number of cm, got {distance!r}")
-    return World(scene).simulate_push(scene.initial_state(), Push(obj, angle, distance))
+    physics = PhysicsSettings(contact=contact, max_distance=cap)
+    return World(scene, physics).simulate_push(scene.initial_state(), Push(obj, angle))
+
+
+def _push_cap(scene: Scenario, distance: float | None, push_cap: str | None) -> float | None:
+    """The cap of ``namo-edu push``: ``--distance`` or ``--push-cap`` (one of them), else 10 cm."""
+    from .physics import PhysicsSettings
+
+    if distance is not None and push_cap is not None:
+        raise UsageError(scene.name, "--push-cap", "give either --push-cap or --distance, not both "
+                         "(both set the push's cap)")
+    if distance is not None:
+        if not (math.isfinite(distance) and distance > 0):
+            raise UsageError(scene.name, "--distance", f"must be a positive number of cm, got {distance!r}")
+        return distance
+    if push_cap is None:
+        return PhysicsSettings().max_distance
+    if push_cap.strip().lower() == "none":
+        return None
+    try:
+        cap = float(push_cap)
+    except ValueError:
+        cap = math.nan
+    if not (math.isfinite(cap) and cap > 0):
+        raise UsageError(scene.name, "--push-cap",
+                         f"must be a positive number of cm or 'none', got {push_cap!r}")
+    return cap
 
 
 def cmd_push(args: argparse.Namespace) -> int:
@@ -139,8 +167,11 @@ def cmd_push(args: argparse.Namespace) -> int:
     Parameters
     ----------
     args
-        The parsed options: ``scenario``, ``object``, ``angle`` (rad), ``distance`` (cm)
-        and ``output``.
+        The parsed options: ``scenario``, ``object``, ``angle`` (rad), ``contact``
+        (``chain`` or ``stop``: reading ``contact rule``, design §1.1), the push's cap —
+        ``push_cap`` (cm, or ``none`` for no rule (3): reading ``push cap``) or its older
+        spelling ``distance`` (cm); one of the two, 10 cm if neither — and ``output``. The
+        push file records both readings under ``reading``.
 
     Returns
     -------
@@ -155,9 +186,11 @@ def cmd_push(args: argparse.Namespace) -> int:
     """
     scene = load_scenario(args.scenario)
     out = _check_output(args.output, (".json",))
-    outcome = _simulate(scene, args.object, args.angle, args.distance)
+    cap = _push_cap(scene, args.distance, args.push_cap)
+    outcome = _simulate(scene, args.object, args.angle, cap, args.contact)
+    reading = {"contact": args.contact, "push_cap": cap}
     try:
-        write_json_atomic(out, push_outcome_to_dict(scene, outcome))
+        write_json_atomic(out, push_outcome_to_dict(scene, outcome, reading))
     except OSError as exc:
         raise UsageError(str(out), "-o", f"cannot be written ({exc.strerror})") from None
     blocked = f", blocking {outcome.blocking}" if outcome.blocking else ""
@@ -318,7 +351,10 @@ def cmd_validate(args: argparse.Namespace) -> int:
     return EXIT_FAILED
 
 
-def _read_push_file(path: str, scene: Scenario) -> tuple[str, float, float | None]:
+def _read_push_file(path: str, scene: Scenario) -> tuple[str, float, float | None, str]:
+    """A push file's object, angle, cap (None: no cap) and contact rule, to replay it."""
+    from .physics import CONTACT_RULES, PhysicsSettings
+
     data = parse_json_text(read_text(path, UsageError), path, UsageError)
     if not isinstance(data, dict) or data.get("format") != "namo-edu/push@1":
         raise UsageError(path, "format", "must be 'namo-edu/push@1' (a push file)")
@@ -329,9 +365,23 @@ def _read_push_file(path: str, scene: Scenario) -> tuple[str, float, float | Non
         raise UsageError(path, "angle", "must be a finite number")
     if data.get("scenario") != scene.name:
         raise UsageError(path, "scenario", f"is for {data.get('scenario')!r}, not {scene.name!r}")
-    dist = data.get("distance")
-    cap = float(dist) if data.get("status") == "done" and isinstance(dist, int | float) else None
-    return obj, float(angle), cap
+    reading = data.get("reading")
+    if reading is None:  # a file from before the readings: the cap it covered, or the default
+        dist = data.get("distance")
+        if (data.get("status") == "done" and isinstance(dist, int | float) and not isinstance(dist, bool)
+                and math.isfinite(dist) and dist > 0):
+            return obj, float(angle), float(dist), "chain"
+        return obj, float(angle), PhysicsSettings().max_distance, "chain"
+    if not isinstance(reading, dict):
+        raise UsageError(path, "reading", "must be an object {contact, push_cap}")
+    contact, cap = reading.get("contact"), reading.get("push_cap")
+    if contact not in CONTACT_RULES:
+        raise UsageError(path, "reading.contact",
+                         f"must be one of {', '.join(CONTACT_RULES)}, got {contact!r}")
+    if cap is not None and (isinstance(cap, bool) or not isinstance(cap, int | float)
+                            or not (math.isfinite(cap) and cap > 0)):
+        raise UsageError(path, "reading.push_cap", f"must be a positive number of cm or null, got {cap!r}")
+    return obj, float(angle), None if cap is None else float(cap), str(contact)
 
 
 def cmd_show(args: argparse.Namespace) -> int:
@@ -368,8 +418,8 @@ def cmd_show(args: argparse.Namespace) -> int:
         return EXIT_OK
     outcome = None
     if args.push_file:
-        obj, angle, cap = _read_push_file(args.push_file, scene)
-        outcome = _simulate(scene, obj, angle, cap)
+        obj, angle, cap, contact = _read_push_file(args.push_file, scene)
+        outcome = _simulate(scene, obj, angle, cap, contact)
     elif gif:
         raise UsageError(str(out), "-o", "a GIF shows a push: give a push file (namo-edu push)")
     if gif:
@@ -491,6 +541,20 @@ def _clutter(value: float) -> float:
     return c
 
 
+def _jitter(text: str | None) -> float | tuple[float, float] | None:
+    """``--jitter``: an amplitude ``A`` (the same in x and y) or ``x,y``, fractions in [0, 1]."""
+    if text is None:
+        return None
+    try:
+        vals = [float(v) for v in text.split(",")]
+    except ValueError:
+        vals = []
+    if len(vals) not in (1, 2) or not all(0.0 <= v <= 1.0 for v in vals):
+        raise UsageError("namo-edu scenario", "--jitter",
+                         f"must be an amplitude A or x,y fractions, each in [0, 1], got {text!r}")
+    return vals[0] if len(vals) == 1 else (vals[0], vals[1])
+
+
 def _floats(text: str, option: str, n: int) -> list[float]:
     try:
         vals = [float(v) for v in text.split(",")]
@@ -595,8 +659,12 @@ def build_parser() -> argparse.ArgumentParser:
     sc = sub.add_parser("scenario", help="write a paper room (or a teaching scene) as a scenario file")
     sc.add_argument("--clutter", type=float, default=0.37, help="object area / room area (0.37 or 37)")
     sc.add_argument("--seed", type=int, default=0)
-    sc.add_argument("--layout", choices=("grid", "scatter"), default="grid")
-    sc.add_argument("--jitter", default="0.5,0", help="x,y jitter as fractions of the cell slack")
+    sc.add_argument("--layout", choices=("grid", "scatter", "jittered"), default="grid",
+                    help="reading 'layout' (design §1.1)")
+    sc.add_argument("--jitter", help="amplitude A (x and y) or x,y, fractions of the cell slack "
+                    "(default: grid 0.5,0; jittered 0.5)")
+    sc.add_argument("--start-goal", choices=("free", "room"), default="free",
+                    help="free: the body overlaps no object where possible; room: it fits in the room")
     sc.add_argument("--rotation", type=float, default=0.0, help="max random rotation (rad)")
     sc.add_argument("--scene", choices=("fig3", "fig4"), help="a teaching scene instead")
     sc.add_argument("-o", "--output", required=True)
@@ -606,7 +674,10 @@ def build_parser() -> argparse.ArgumentParser:
     pu.add_argument("scenario")
     pu.add_argument("--object", required=True)
     pu.add_argument("--angle", type=float, required=True, help="push direction φ (rad)")
-    pu.add_argument("--distance", type=float, help="push distance cap (cm)")
+    pu.add_argument("--contact", choices=("chain", "stop"), default="chain",
+                    help="stop: the push also ends when the object touches another (design §1.1)")
+    pu.add_argument("--push-cap", help="push distance cap in cm, or none (default 10)")
+    pu.add_argument("--distance", type=float, help="push distance cap (cm); same as --push-cap CM")
     pu.add_argument("-o", "--output", required=True)
     pu.set_defaults(func=cmd_push)
 

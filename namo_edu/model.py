@@ -423,7 +423,8 @@ class Push:
     angle : float
         The push direction φ (rad).
     max_distance : float or None
-        The distance cap (cm) of termination rule (3); None: the simulation's default.
+        The distance cap (cm) of termination rule (3); None: the simulation's default;
+        ``math.inf``: no cap (reading ``push cap = none``, design §1.1).
     """
 
     object: str
@@ -1096,11 +1097,14 @@ def state_from_polygons(scenario: Scenario, polygons: Sequence[Sequence[Point]])
     return WorldState(tuple(poses))
 
 
-def push_outcome_to_dict(scenario: Scenario, outcome: PushOutcome) -> dict[str, Any]:
+def push_outcome_to_dict(
+    scenario: Scenario, outcome: PushOutcome, reading: Mapping[str, Any] | None = None
+) -> dict[str, Any]:
     """The ``namo-edu/push@1`` document (design §4.3).
 
     ``status`` there is ``done`` (the distance was covered, or the object left the region),
-    ``stopped`` (termination rule 1 ended it early) or ``infeasible``.
+    ``stopped`` (termination rule 1 ended it early — or, under the contact rule ``stop``,
+    the pushed object touched another one) or ``infeasible``.
 
     Parameters
     ----------
@@ -1108,12 +1112,15 @@ def push_outcome_to_dict(scenario: Scenario, outcome: PushOutcome) -> dict[str, 
         The scenario the push ran in.
     outcome
         What the simulation returned.
+    reading
+        The readings of design §1.1 the simulation used, ``{"contact": "chain" | "stop",
+        "push_cap": cm | None}``; written as the ``reading`` key (left out if None).
 
     Returns
     -------
     dict
         Plain JSON-able data: format, scenario, object, angle, status, distance, blocking,
-        moved and ``final_obstacles``.
+        moved and ``final_obstacles`` (and ``reading`` if given).
 
     Examples
     --------
@@ -1128,7 +1135,7 @@ def push_outcome_to_dict(scenario: Scenario, outcome: PushOutcome) -> dict[str, 
     status = {"cleared": "done", "capped": "done", "blocked": "stopped"}.get(
         outcome.status, outcome.status
     )
-    return {
+    doc: dict[str, Any] = {
         "format": PUSH_FORMAT,
         "scenario": scenario.name,
         "object": outcome.push.object,
@@ -1139,6 +1146,9 @@ def push_outcome_to_dict(scenario: Scenario, outcome: PushOutcome) -> dict[str, 
         "moved": list(outcome.moved),
         "final_obstacles": obstacles_to_list(scenario, outcome.state),
     }
+    if reading is not None:
+        doc["reading"] = {"contact": reading["contact"], "push_cap": reading["push_cap"]}
+    return doc
 
 
 @contextlib.contextmanager
