@@ -306,6 +306,7 @@ class World:
         self._contact_stop: int | None = None  # the object O_j first touched ("stop")
         self._unstick: list[tuple[float, float, float]] = []  # (normal, depth) to undo
         self._push_dir = (1.0, 0.0)  # the push direction φ as a unit vector
+        self._pressed: int | None = None  # "stop": a resting object O_j set moving
         self._region: BaseGeometry | None = None
         self._region_shapes: list[pymunk.Poly] = []
         self._install_handlers()
@@ -402,7 +403,8 @@ class World:
           other) ends it the same way only if the push direction φ points into it (has a
           component along the contact normal towards the other object) — as an object
           resting against a wall stops a push under rule (1) only once it is pushed into
-          it. A push along it or away from it goes on, and the contact is solved as usual.
+          it. A push along it or away from it goes on, and the contact is solved as usual
+          (until ``O_j`` sets that object moving: :meth:`_resting_moved`).
 
         Once the pusher is withdrawn every contact is solved again: the world settles as
         after any stop.
@@ -430,6 +432,23 @@ class World:
         depth = max((-p.distance for p in cps.points), default=0.0)
         if depth > 0.0:
             self._unstick.append((nx, ny, depth))
+
+    def _resting_moved(self) -> None:
+        """Contact rule "stop": has ``O_j`` set an object it rested against moving?
+
+        A contact that existed when the push started and that the push direction does
+        not point into is solved as usual (see :meth:`_on_stop_pre_solve`), but ``O_j``
+        may still turn into that object. Once the object moves (faster than
+        ``still_speed``: the contact has overcome its floor friction), ``O_j`` is pushing
+        it, and the push ends there as for a new contact; what that last step gave the
+        object is dropped (its velocity zeroed), so it is not shoved.
+        """
+        still = self.settings.still_speed
+        for i in sorted(self._resting):
+            body = self._bodies[i]
+            if body is not None and (body.velocity.length > still or abs(body.angular_velocity) > still):
+                self._contact_stop = self._pressed = i
+                return
 
     def _on_region_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: Any) -> None:
         self._region_contacts += 1
@@ -651,13 +670,19 @@ class World:
         O_j that blocks the motion of o13") the push is also **blocked** when ``O_j`` first
         touches another object, which is then the blocking object. The pusher stops
         driving at that step; the contact is not solved in it, and ``O_j`` is moved back
-        out of the overlap that step made, so it ends just touching the blocking object,
-        whatever its speed; then every body settles as after any stop (``O_j`` keeps its
-        momentum, so the blocking object may be nudged by a few hundredths of a cm). An
-        object ``O_j`` already touches when the push starts (a settled contact, resting
-        against it) stops the push only once ``O_j`` moves into it — sliding along it or
-        away from it goes on — as rule (1) treats an object resting against a wall.
-        Contacts of the pusher itself, and between other objects, never stop a push.
+        out of the overlap that step made and comes to rest there, just touching the
+        blocking object: the blocking object stops its motion, so ``O_j`` does not slide on
+        into it (the paper's slow push, where an object moves only while it is pushed);
+        then every body settles as after any stop, and the reported distance is the
+        pusher's travel up to the contact.
+
+        Contact at the start of the push: an object ``O_j`` already touches (a settled
+        contact, resting against it) stops the push only once ``O_j`` is pushed into it —
+        φ points into the contact (it stops at the first step), or ``O_j``, turning, sets
+        that object moving; a push along it or away from it goes on — as rule (1) treats
+        an object resting against a wall. The other object is left where it was. Contacts
+        of the pusher itself and between other objects never stop a push (though a
+        resting object that the pusher sets moving counts as set moving).
 
         Parameters
         ----------
@@ -732,6 +757,7 @@ class World:
         self._resting = set()
         self._unstick = []
         self._push_dir = (math.cos(push.angle), math.sin(push.angle))
+        self._pressed = None
 
         pusher = self._pusher
         pusher.angle = phi
@@ -752,6 +778,8 @@ class World:
             if self._hit_wall:
                 status = "blocked"  # Sec. IV-B: termination (1)
                 break
+            if self._stop_rule and self._resting and self._contact_stop is None:
+                self._resting_moved()
             if self._contact_stop is not None:
                 status = "blocked"  # contact rule "stop" (design §1.1): O_j touched an object
                 break
@@ -774,6 +802,11 @@ class World:
             lib.cpBodySetVelocity(body, self._zero)
             lib.cpBodySetAngularVelocity(body, 0.0)
             lib.cpBodySetPosition(body, (px, py))
+            if self._pressed is not None:  # drop what the pressed contact gave the other object
+                other = self._body_ptrs[self._pressed]
+                lib.cpBodyUpdatePosition(other, 0.0)
+                lib.cpBodySetVelocity(other, self._zero)
+                lib.cpBodySetAngularVelocity(other, 0.0)
         distance = min(limit, n * step_len)
         if self._unstick:  # the pusher's travel when O_j touched the blocking object
             distance = max(0.0, distance - sum(depth * max(0.0, nx * ux + ny * uy)
