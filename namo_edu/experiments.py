@@ -330,8 +330,8 @@ def _names(value: Any, known: Sequence[str], source: str, fld: str) -> list[str]
 
 
 def trials(
-    planners: Sequence[str], clutter_levels: Sequence[float], n_trials: int, layout: str = "grid",
-    ablations: Sequence[str] = ("none",),
+    planners: Sequence[str], clutter_levels: Sequence[float], n_trials: int, layout: str | None = None,
+    ablations: Sequence[str] = ("none",), reading: Reading | None = None,
 ) -> list[Trial]:
     """The trials of a table, in a fixed order: clutter, trial, planner, ablation.
 
@@ -344,9 +344,12 @@ def trials(
     n_trials
         Trials per clutter level (the paper: 10); trial ``i`` has seed :func:`trial_seed`.
     layout
-        ``"grid"`` or ``"scatter"`` (design §1).
+        A layout of :data:`LAYOUTS` (design §1.1); None: the reading's.
     ablations
         Names from :data:`ABLATIONS`; each is run for the listed planners it applies to.
+    reading
+        The reading of the paper's open points; None: :data:`~namo_edu.readings.DEFAULT`.
+        ``layout``, when given, replaces its layout.
 
     Returns
     -------
@@ -372,15 +375,19 @@ def trials(
         raise ExperimentError(src, "clutter", "must list at least one level")
     if isinstance(n_trials, bool) or not isinstance(n_trials, int) or n_trials < 1:
         raise ExperimentError(src, "n_trials", f"must be an integer ≥ 1, got {n_trials!r}")
+    reading = reading or DEFAULT
+    layout = reading.layout if layout is None else layout
     if layout not in LAYOUTS:
         raise ExperimentError(src, "layout", f"unknown layout {layout!r} (known: {', '.join(LAYOUTS)})")
+    if layout != reading.layout:
+        reading = dataclasses.replace(reading, layout=layout)
     abl = _names(ablations, tuple(ABLATIONS), src, "ablations")
     for a in abl:
         if not set(ABLATIONS[a]) & set(names):
             raise ExperimentError(src, "ablations", f"{a} applies to none of {', '.join(names)} "
                                   f"(only to {', '.join(ABLATIONS[a])})")
     return [
-        Trial(p, c, i, layout, trial_seed(c, i), a)
+        Trial(p, c, i, layout, trial_seed(c, i), a, reading)
         for c in levels for i in range(n_trials) for p in names for a in abl if p in ABLATIONS[a]
     ]
 
@@ -864,6 +871,58 @@ def _rows_of(
 
 
 # ---------------------------------------------------------------------------- the table
+
+
+def run_readings(
+    readings: Sequence[Reading], out_dir: str | os.PathLike[str], *, n_trials: int = PAPER_TRIALS,
+    clutter_levels: Sequence[float] = PAPER_CLUTTER, planners: Sequence[str] = PLANNERS,
+    settings: SearchSettings | None = None, executor: cf.Executor | None = None, jobs: int = 1,
+    progress: bool = True, rrt_time_limit: float | None = None,
+) -> dict[str, list[dict[str, Any]]]:
+    """Table I for each of ``readings`` (design §1.1), in one resumable run.
+
+    The trials of every reading go into one ``out_dir/results.jsonl`` through
+    :func:`run_table` (same seeds, resume, progress bar, executor and validation). A
+    planner's trial is run once for all the readings that agree on the switches that can
+    change its result (:data:`RELEVANT`): the baseline, say, is not rerun for every contact
+    rule.
+
+    Parameters
+    ----------
+    readings
+        The readings, with distinct names.
+    out_dir
+        The run's folder.
+    n_trials, clutter_levels, planners
+        As for :func:`trials`.
+    settings, executor, jobs, progress, rrt_time_limit
+        As for :func:`run_table`.
+
+    Returns
+    -------
+    dict
+        Reading name → its rows, in trial order.
+
+    Raises
+    ------
+    ExperimentError
+        For no readings, two readings of one name, or what :func:`trials` and
+        :func:`run_table` refuse.
+    """
+    if not readings:
+        raise ExperimentError("run_readings", "readings", "no readings to run")
+    names = [r.name for r in readings]
+    if len(set(names)) != len(names):
+        raise ExperimentError("run_readings", "readings", "two readings have one name")
+    per_reading = {r.name: trials(planners, clutter_levels, n_trials, reading=r) for r in readings}
+    unique: dict[Key, Trial] = {}
+    for ts in per_reading.values():
+        for t in ts:
+            unique.setdefault(t.key, t)
+    run = run_table(list(unique.values()), settings, out_dir, executor=executor, jobs=jobs,
+                    progress=progress, rrt_time_limit=rrt_time_limit)
+    by_key = {row_key(row): row for row in run.rows}
+    return {name: [by_key[t.key] for t in ts] for name, ts in per_reading.items()}
 
 
 def wilson_interval(k: int, n: int, z: float = 1.96) -> tuple[float, float]:

@@ -172,3 +172,37 @@ class Reading:
 #: The package's default reading (design §1.1): the one the declared distance to the
 #: paper's Table I picks among those the text allows (docs/readings.md).
 DEFAULT = Reading()
+
+
+def one_at_a_time(base: Reading = DEFAULT) -> list[Reading]:
+    """``base``, then every switch flipped alone to each of its other values (design §1.1).
+
+    Parameters
+    ----------
+    base
+        The reading the others differ from.
+
+    Returns
+    -------
+    list of Reading
+        Named ``default`` and ``switch=value`` (the jittered grid at amplitude 0.5 and 1).
+
+    Examples
+    --------
+    >>> [r.name for r in one_at_a_time()][:4]
+    ['default', 'endpoints=sampled', 'contact=stop', 'layout=scatter']
+    """
+    out = [dataclasses.replace(base, name="default")]
+    for key, values in SWITCHES.items():
+        for v in values:
+            if v == getattr(base, key):
+                continue
+            if key == "layout" and v == "jittered":
+                out += [dataclasses.replace(base, name=f"layout=jittered({a:g})", layout=v, jitter=a)
+                        for a in (0.5, 1.0)]
+                continue
+            out.append(dataclasses.replace(base, name=f"{key}={v}", **{key: v}))
+    # The push cap is a distance, not a word: no cap where the base has one, else 10 cm.
+    cap = "none" if base.push_cap is not None else "10"
+    out.append(dataclasses.replace(base, name=f"push_cap={cap}", push_cap=None if base.push_cap else 10.0))
+    return out
