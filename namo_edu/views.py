@@ -406,6 +406,50 @@ def step_state(trace: SearchTrace, step: int, node: int | None = None) -> tuple[
     return n.after, n, False
 
 
+def attempt_ends(att: dict[str, Any]) -> tuple[Pose, Pose]:
+    """The start and goal an RRT-Connect attempt of a trace joined: its two trees' roots.
+
+    Parameters
+    ----------
+    att
+        An attempt of ``trace.rrt``.
+
+    Returns
+    -------
+    tuple of Pose
+    """
+    a, b = att["start_tree"]["q"][0], att["goal_tree"]["q"][0]
+    return Pose(*map(float, a)), Pose(*map(float, b))
+
+
+def step_ends(trace: SearchTrace, step: int) -> tuple[Pose, ...] | None:
+    """The start and goal the world view shows at ``step``.
+
+    A straight-line search shows none: the planner picks its corridor, whose ends the
+    footprint shows. Under ``endpoints = sampled`` (design §1.1) the minimal collision
+    planner's candidate has its own, recorded in its placement event; else the scenario's
+    (None).
+
+    Parameters
+    ----------
+    trace
+        The trace.
+    step
+        The cursor.
+
+    Returns
+    -------
+    tuple of Pose or None
+    """
+    if trace.planner == "straight":
+        return ()
+    for k in range(min(step, len(trace.events) - 1), -1, -1):
+        d = trace.events[k].data
+        if trace.events[k].kind == "placement" and "start" in d and "goal" in d:
+            return Pose(*map(float, d["start"])), Pose(*map(float, d["goal"]))
+    return None
+
+
 def draw_step_world(trace: SearchTrace, step: int, *, ax: Axes, node: int | None = None) -> list[Any]:
     """Draw the world at ``step``: the state, the footprint shaded, the push if there is one.
 
@@ -427,9 +471,10 @@ def draw_step_world(trace: SearchTrace, step: int, *, ax: Axes, node: int | None
     scene = scene_of(trace)
     ev = trace.events[step]
     artists: list[Any] = []
+    ends = step_ends(trace, step)
     if node is None and ev.kind == "placement":
         d = ev.data
-        artists += draw_world(scene, trace.states[0], ax=ax, highlight=d.get("objects", ()))
+        artists += draw_world(scene, trace.states[0], ax=ax, highlight=d.get("objects", ()), ends=ends)
         if "path" in d:
             path = [Pose(*p) for p in d["path"]]
             (line,) = ax.plot([p.x for p in path], [p.y for p in path], color=COLOURS["footprint"],
@@ -441,21 +486,22 @@ def draw_step_world(trace: SearchTrace, step: int, *, ax: Axes, node: int | None
         return artists
     if node is None and ev.kind == "shrink" and trace.rrt:
         att = trace.rrt[int(ev.data["attempt"])]
-        artists += draw_world(scene, trace.states[0], ax=ax)
+        artists += draw_world(scene, trace.states[0], ax=ax, ends=())
         artists += _draw_rrt_attempt(scene, att, ax)
         return artists
     state, n, pushing = step_state(trace, step, node)
     if n is None:
-        return draw_world(scene, trace.states[state], ax=ax)
+        return draw_world(scene, trace.states[state], ax=ax, ends=ends)
     root = _root_of(trace, n)
     # Name the objects this step is about: the sub-goal's, the push's, the queue's.
     names = {*root.overlap_before, n.subgoal, n.goal, *n.moved,
              *(x for x in (n.object, n.blocking) if x and x != "wall"),
              *(q.object for q in nar.queue_items(trace, step))}
     if pushing:
-        artists += draw_push(scene, trace.states[n.before], node_outcome(trace, n), ax=ax, labels=names)
+        artists += draw_push(scene, trace.states[n.before], node_outcome(trace, n), ax=ax, labels=names,
+                             ends=ends)
     else:
-        artists += draw_world(scene, trace.states[state], ax=ax, labels=names)
+        artists += draw_world(scene, trace.states[state], ax=ax, labels=names, ends=ends)
     artists += draw_footprint(region_geometry(trace, root.region), ax=ax)
     if n.region != root.region:  # a Level-k region: where the blocked object would go
         from matplotlib.patches import Polygon as Patch
@@ -542,7 +588,7 @@ def _draw_rrt_attempt(scene: Scenario, att: dict[str, Any], ax: Axes) -> list[An
     # Styled apart by colour and width (dashes would double the drawing time of a step).
     out = [_draw_tree(ax, att["start_tree"], OKABE_ITO["bluish_green"], 1.0, "start tree"),
            _draw_tree(ax, att["goal_tree"], OKABE_ITO["reddish_purple"], 0.5, "goal tree")]
-    for pose in (scene.start, scene.goal):
+    for pose in attempt_ends(att):  # the trees' roots: the start and goal this attempt joined
         out += draw_robot(pose, scene.robot, ax=ax, scale=float(att["scale"]), edgecolor="#333333",
                           linewidth=1.0)
     if att.get("meet") is not None:
@@ -639,7 +685,7 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
     if handoff and att.get("path"):
         path = [Pose(*p) for p in att["path"]]
         names = list(subgoals) if subgoals is not None else subgoals_along(scene, start, path, *HANDOFF_STEP)
-        draw_world(scene, start, ax=world_ax, highlight=names)
+        draw_world(scene, start, ax=world_ax, highlight=names, ends=attempt_ends(att))
         draw_footprint(path_footprint(scene, path, *HANDOFF_STEP)[1], ax=world_ax,
                        label="full-size body swept")
         p = np.asarray(att["path"], dtype=float)
@@ -651,7 +697,7 @@ def rrt_figure(trace: SearchTrace, attempt: int, *, handoff: bool = False, capti
                               bbox={"boxstyle": "circle", "fc": "white", "ec": "black"})
         world_ax.set_title(f"hand-off: sub-goals {', '.join(names) or 'none'}", fontsize=9)
     else:
-        draw_world(scene, start, ax=world_ax, labels=False)  # the trees matter here, not the names
+        draw_world(scene, start, ax=world_ax, labels=False, ends=())  # the trees matter here, not names
         _draw_rrt_attempt(scene, att, world_ax)
         world_ax.set_title(f"RRT-Connect at scale {float(att['scale']):.2f}: "
                            f"{'path found' if att['success'] else att['reason']}", fontsize=9)

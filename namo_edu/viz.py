@@ -201,6 +201,7 @@ def draw_world(
     labels: bool | Collection[str] = True,
     alpha: float = 1.0,
     outline: str | None = None,
+    ends: Sequence[Pose] | None = None,
 ) -> list[Artist]:
     """Draw the room's walls, every object at ``state``, and the start and goal bodies.
 
@@ -226,6 +227,10 @@ def draw_world(
     outline
         A matplotlib line style (``"--"``, ``":"`` …): draw the objects as unfilled
         outlines in that style, to lay one state over another.
+    ends
+        The start and goal to draw: None for the scenario's, two poses for those a planner
+        chose (reading ``endpoints = sampled``, design §1.1), or none at all (``()``: the
+        straight-line planner picks its corridor's ends itself).
 
     Returns
     -------
@@ -290,7 +295,8 @@ def draw_world(
                       "alpha": 0.6 * alpha},
             ))
 
-    for which, pose in (("start", scenario.start), ("goal", scenario.goal)):
+    shown = (scenario.start, scenario.goal) if ends is None else tuple(ends)
+    for which, pose in zip(("start", "goal"), shown, strict=False):
         artists += draw_robot(
             pose, scenario.robot, ax=ax, edgecolor=COLOURS[which], linestyle="--",
             linewidth=1.5, gid=f"robot:{which}", label=f"{which} pose",
@@ -381,7 +387,7 @@ def _polygon_parts(region: BaseGeometry) -> list[Any]:
 
 def draw_push(
     scenario: Scenario, before: WorldState, outcome: PushOutcome, *, ax: Axes | None = None,
-    labels: bool | Collection[str] = True,
+    labels: bool | Collection[str] = True, ends: Sequence[Pose] | None = None,
 ) -> list[Artist]:
     """Draw one simulated push: what moved, where, and what stopped it.
 
@@ -405,6 +411,8 @@ def draw_push(
         Axes to draw on; a new figure if None.
     labels
         Which objects to name, as in :func:`draw_world`.
+    ends
+        The start and goal to draw, as in :func:`draw_world`.
 
     Returns
     -------
@@ -418,7 +426,7 @@ def draw_push(
     _check_names(scenario, (name, *outcome.moved), "outcome")
     if ax is None:
         ax = _new_axes(scenario)
-    artists = draw_world(scenario, outcome.state, ax=ax, highlight=(name,), labels=labels)
+    artists = draw_world(scenario, outcome.state, ax=ax, highlight=(name,), labels=labels, ends=ends)
     artists += _draw_ghosts_and_trails(scenario, before, outcome, ax, len(outcome.frames))
 
     # The push direction, from the pushed object's centroid before the push.
