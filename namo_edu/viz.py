@@ -57,6 +57,8 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
     from shapely.geometry.base import BaseGeometry
 
+    from .planners import PlanResult
+
 #: The Okabe–Ito colour-blind-safe palette (Okabe & Ito 2008).
 OKABE_ITO = {
     "black": "#000000",
@@ -779,14 +781,108 @@ def world_figure(
     return fig
 
 
+def plan_footprint(result: PlanResult) -> BaseGeometry | None:
+    """The region a plan cleared: its corridor, or the full-size body along its path.
+
+    Parameters
+    ----------
+    result
+        A planner's result.
+
+    Returns
+    -------
+    shapely geometry or None
+        None for a plan with neither (a failure, or the baseline, which clears nothing).
+    """
+    from .geometry import straight_path
+    from .model import PathSpec
+    from .planners import path_footprint
+
+    if result.corridor is not None:
+        c = result.corridor
+        return straight_path(c.center, c.angle, PathSpec(c.length, c.width))
+    if result.robot_path and result.planner == "mincol":
+        waypoints = result.reading.get("footprint") == "waypoints"
+        return path_footprint(result.scenario, result.robot_path, waypoints=waypoints)[1]
+    return None
+
+
+def draw_plan(result: PlanResult, *, ax: Axes | None = None) -> list[Artist]:
+    """Draw a plan: the final state, the region it cleared, and the robot's path and ends.
+
+    Parameters
+    ----------
+    result
+        A planner's result (a failure draws the initial state and says why in the title).
+    ax
+        Axes to draw on; a new figure if None.
+
+    Returns
+    -------
+    list of Artist
+    """
+    scene = result.scenario
+    if ax is None:
+        ax = _new_axes(scene)
+    path = result.robot_path
+    ends: Sequence[Pose] | None = (path[0], path[-1]) if path else None
+    if result.planner == "straight":
+        ends = ()  # the corridor is the straight-line plan's path and ends
+    artists = draw_world(scene, result.final_state, ax=ax, highlight=[p.object for p in result.pushes],
+                         labels=[p.object for p in result.pushes], ends=ends)
+    region = plan_footprint(result)
+    if region is not None:
+        artists += draw_footprint(region, ax=ax, label="cleared footprint")
+    if path and result.planner != "straight":
+        (line,) = ax.plot([q.x for q in path], [q.y for q in path], color="black", lw=1.5, zorder=6,
+                          label="robot path")
+        artists.append(line)
+    verdict = f"{len(result.pushes)} pushes" if result.success else "no plan"
+    area = f", footprint {region.area:.0f} cm²" if region is not None else ""
+    ax.set_title(f"{result.planner}: {verdict}{area}", fontsize=9)
+    return artists
+
+
+def compare_figure(results: Sequence[PlanResult], titles: Sequence[str] | None = None) -> Figure:
+    """Plans side by side, one panel each (e.g. the three planners on one room).
+
+    Parameters
+    ----------
+    results
+        The plans.
+    titles
+        A title per panel, in place of the default one.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        An Agg figure, not registered with pyplot.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    w, h = _figsize(results[0].scenario, legend=False)
+    fig = Figure(figsize=(w * len(results), h), dpi=100, layout="constrained")
+    FigureCanvasAgg(fig)
+    for k, res in enumerate(results):
+        ax = fig.add_subplot(1, len(results), k + 1)
+        draw_plan(res, ax=ax)
+        if titles is not None:
+            ax.set_title(titles[k], fontsize=9)
+    return fig
+
+
 __all__ = [
     "COLOURS",
     "OKABE_ITO",
     "blocking_sentence",
+    "compare_figure",
     "draw_footprint",
+    "draw_plan",
     "draw_push",
     "draw_robot",
     "draw_world",
+    "plan_footprint",
     "push_frames",
     "save_figure",
     "save_push_gif",
