@@ -50,7 +50,7 @@ from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any, NamedTuple
 
 from .model import NamoError, Pose, Scenario, WorldState, atomic_path, polygon_centroid, write_json_atomic
-from .planners import PLANNERS, plan, plan_to_dict
+from .planners import PLANNERS, PlanResult, plan, plan_to_dict
 from .push_search import SearchSettings
 from .readings import DEFAULT, Reading
 from .scenarios import PAPER_CLUTTER
@@ -1411,8 +1411,9 @@ class Preset:
 
 #: The named tables, ``quick`` (a two-minute check) and ``paper`` (Table I, Sec. V).
 PRESETS: dict[str, Preset] = {
-    # Two minutes at most on two cores: 12 plans with small budgets.
-    "quick": Preset("quick", PLANNERS, (0.18, 0.37), 2, "grid", ("none",),
+    # Two minutes at most on two cores: 12 plans with small budgets, at 18 % and at 43 %,
+    # the paper's turning point (straight-line 0/10, minimal collision 7/10 there).
+    "quick": Preset("quick", PLANNERS, (0.18, 0.43), 2, "grid", ("none",),
                     SearchSettings(samples=4, max_level=2, time_limit=20.0)),
     # The paper's Table I (Sec. V): 10 trials at five clutter levels, the paper's settings.
     "paper": Preset("paper", PLANNERS, PAPER_CLUTTER, PAPER_TRIALS, "grid", ("none",), SearchSettings()),
@@ -1448,3 +1449,69 @@ def preset(name: str) -> Preset:
     except KeyError:
         raise ExperimentError("preset", "preset",
                               f"unknown preset {name!r} (known: {', '.join(PRESETS)})") from None
+
+
+# ---------------------------------------------------------------------------- one room, side by side
+
+
+def plan_room_under(
+    clutter: float, seed: int, readings: Sequence[Reading], planners: Sequence[str] = PLANNERS,
+    settings: SearchSettings | None = None,
+) -> dict[str, list[PlanResult]]:
+    """One paper room planned by every planner under every reading, as a table trial would.
+
+    Parameters
+    ----------
+    clutter
+        The room's clutter level.
+    seed
+        Seeds the room (its layout is each reading's) and the planners.
+    readings
+        The readings (design §1.1).
+    planners
+        The planners, in the order of the result lists.
+    settings
+        The base search settings; the paper's if None.
+
+    Returns
+    -------
+    dict
+        Reading name → the planners' results, in ``planners`` order.
+    """
+    base = settings or SearchSettings()
+    out: dict[str, list[PlanResult]] = {}
+    for r in readings:
+        scene = r.room(clutter_fraction(clutter, "plan_room_under"), seed)
+        out[r.name] = [plan(scene, p, seed, r.search(base), physics=r.physics()) for p in planners]
+    return out
+
+
+def plans_markdown(results: Mapping[str, Sequence[PlanResult]]) -> str:
+    """A Markdown table of plans: reading, planner, success, pushes, footprint and its objects.
+
+    The footprint is the region the plan cleared (its corridor, or the full-size body along
+    its path); "on it at the start" counts the objects it overlapped before any push.
+
+    Parameters
+    ----------
+    results
+        Reading name → results, as :func:`plan_room_under` returns.
+
+    Returns
+    -------
+    str
+    """
+    from .geometry import overlapping
+    from .viz import plan_footprint
+
+    lines = ["| reading | planner | plan | pushes | pushes simulated | time (s) | footprint (cm²) "
+             "| objects on it at the start |", "|---|---|---|---:|---:|---:|---:|---|"]
+    for name, rs in results.items():
+        for r in rs:
+            fp = plan_footprint(r)
+            on = overlapping(r.scenario, r.scenario.initial_state(), fp) if fp is not None else ()
+            lines.append(
+                f"| {name} | {r.planner} | {'yes' if r.success else 'no: ' + r.reason} | {len(r.pushes)} "
+                f"| {r.stats.get('pushes_simulated', 0)} | {r.stats.get('time_s', 0.0):.1f} "
+                f"| {f'{fp.area:.1f}' if fp is not None else '—'} | {', '.join(on) or '—'} |")
+    return "\n".join(lines)

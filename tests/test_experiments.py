@@ -64,10 +64,11 @@ def test_ablations_change_exactly_their_setting() -> None:
     assert list(ex.ablation_settings("no-idbfs", base).depths()) == [3]
 
 
-def test_the_quick_preset_is_two_trials_at_18_and_37_percent_with_small_settings() -> None:
+def test_the_quick_preset_is_two_trials_at_18_and_43_percent_with_small_settings() -> None:
     q = ex.preset("quick")
     assert [(t.planner, t.clutter, t.trial) for t in q.trials()][:3] == [
         ("rrt", 0.18, 0), ("straight", 0.18, 0), ("mincol", 0.18, 0)]
+    assert sorted({t.clutter for t in q.trials()}) == [0.18, 0.43]
     assert len(q.trials()) == 12
     assert (q.settings.samples, q.settings.max_level, q.settings.time_limit) == (4, 2, 20.0)
 
