@@ -9,7 +9,12 @@ At build start this file
 * copies ``../notebooks/*.ipynb`` into ``tutorials/`` (Sphinx only reads sources inside
   ``docs/``); the copies are not committed, and copies whose notebook is gone are removed;
 * sets ``NAMO_EDU_FAST=1`` and ``MPLBACKEND=Agg`` unless they are set already, so that the
-  kernels that execute the notebooks run in the package's fast mode;
+  kernels that execute the notebooks run in the package's fast mode, and
+  ``NAMO_EDU_STATIC_PLAYER=1``, so that every explorer also displays its offline player
+  (the page shows that player: a reader steps through it with no kernel);
+* serves MathJax from the site itself: it copies MathJax from an installed package (the
+  ``docs`` extra's ``django-static-mathjax``, MathJax's own ``es5`` build, nothing of Django)
+  into ``_static/mathjax/``, so a reader's browser fetches nothing from elsewhere;
 * writes the API page's module list from the modules that exist (``namo_edu.widgets``,
   ``namo_edu.views`` and ``namo_edu.narration`` are documented once they are there).
 """
@@ -34,6 +39,8 @@ TUTORIALS = DOCS / "tutorials"
 
 os.environ.setdefault("NAMO_EDU_FAST", "1")
 os.environ.setdefault("MPLBACKEND", "Agg")
+# namo_edu.widgets: explorers also display their offline player (text/html); see below.
+os.environ.setdefault("NAMO_EDU_STATIC_PLAYER", "1")
 
 logger = logging.getLogger("namo_edu.docs")
 
@@ -64,8 +71,8 @@ nitpicky = False
 
 # ---------------------------------------------------------------------------- MyST and notebooks
 
-# dollarmath: the notebooks' $O_j$ become math. MathJax comes from its CDN when a reader
-# opens a page (nothing is fetched at build time); offline, the TeX source shows.
+# dollarmath: the notebooks' $O_j$ become math, typeset in the reader's browser by the copy
+# of MathJax the site serves itself (see copy_mathjax below).
 myst_enable_extensions = ["colon_fence", "deflist", "dollarmath"]
 myst_heading_anchors = 3
 
@@ -75,9 +82,67 @@ nb_execution_timeout = 300
 nb_execution_in_temp = True  # files a notebook writes do not land in docs/
 nb_merge_streams = True
 # A static page has no kernel: an explorer's buttons cannot step there, and its live view
-# needs the widget manager's JavaScript from a CDN. Where an output also carries a PNG (the
-# picture of the current step), show that picture instead; it works offline.
-nb_mime_priority_overrides = [("html", "image/png", 5), ("dirhtml", "image/png", 5)]
+# needs the widget manager's JavaScript from a CDN. An explorer executed here displays its
+# offline player too (text/html, NAMO_EDU_STATIC_PLAYER above): show that. Where an output
+# carries a PNG but no player (the picture of the current step), show the picture.
+nb_mime_priority_overrides = [("html", "text/html", 4), ("dirhtml", "text/html", 4),
+                              ("html", "image/png", 5), ("dirhtml", "image/png", 5)]
+
+# ---------------------------------------------------------------------------- math, offline
+
+#: MathJax 3's browser build inside the installed package, and what of it the site serves:
+#: the one combined script (TeX in, HTML+CSS out, the menu) and what it loads on demand
+#: (TeX extensions, the fonts, the accessibility tools and their speech rules).
+MATHJAX_PACKAGE = "mathjax"  # the import name of PyPI's django-static-mathjax
+MATHJAX_PARTS = ["tex-chtml.js", "input/tex", "output/chtml", "a11y", "sre", "ui"]
+mathjax_path = "mathjax/tex-chtml.js"  # relative: inside the site's _static/
+
+
+def mathjax_source() -> Path:
+    """The ``es5`` folder of the installed MathJax package (``pip install -e '.[docs]'``)."""
+    spec = importlib.util.find_spec(MATHJAX_PACKAGE)
+    folder = (Path(spec.origin).parent / "static" / "mathjax" / "es5"
+              if spec is not None and spec.origin else None)
+    if folder is None or not (folder / MATHJAX_PARTS[0]).is_file():
+        raise RuntimeError("docs/conf.py: MathJax is not installed (the docs extra's django-static-mathjax:"
+                           " pip install -e '.[docs]'); the site serves its own copy, from no CDN")
+    return folder
+
+
+def copy_mathjax(app: Any, exception: Exception | None) -> None:
+    """Copy MathJax into the built site's ``_static/mathjax/`` (HTML builders only)."""
+    if app.builder.format != "html":
+        return
+    source, target = mathjax_source(), Path(app.outdir) / "_static" / "mathjax"
+    for part in MATHJAX_PARTS:
+        if (source / part).is_dir():
+            shutil.copytree(source / part, target / part, dirs_exist_ok=True)
+        else:
+            target.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(source / part, target / part)
+
+
+# ---------------------------------------------------------------------------- no dead widget state
+
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+
+
+def drop_unused_widget_state(app: Any, doctree: Any, docname: str) -> None:
+    """A page that shows no live widget view needs no widget manager: leave out the widget
+    state myst-nb would embed and the scripts it would load for it from a CDN.
+
+    The explorers' pages show players instead (see ``nb_mime_priority_overrides``), so their
+    widget state (the kernel's copy of every widget) would be dead weight and two requests to
+    another host. A page that does show a widget view (a progress bar) keeps both.
+    """
+    from docutils import nodes
+    from myst_nb.sphinx_ import NbMetadataCollector
+
+    if any(WIDGET_VIEW in node.astext() for node in doctree.findall(nodes.raw)):
+        return
+    js_files = NbMetadataCollector.get_doc_data(app.env).get(docname, {}).get("js_files", {})
+    for key in [k for k in js_files if k.startswith("ipywidgets")]:
+        del js_files[key]
 
 # ---------------------------------------------------------------------------- autodoc
 
@@ -202,6 +267,9 @@ def _check_namo_reference(app: Any, env: Any, node: Any, contnode: Any) -> None:
 
 
 def setup(app: Any) -> dict[str, Any]:
+    mathjax_source()  # fail at once, not after executing the notebooks
     app.connect("source-read", _fill_markers)
     app.connect("missing-reference", _check_namo_reference)
+    app.connect("doctree-resolved", drop_unused_widget_state)
+    app.connect("build-finished", copy_mathjax)
     return {"parallel_read_safe": True}

@@ -7,22 +7,22 @@ shows (header, narration, queue, image) at exact steps of a known trace.
 
 from __future__ import annotations
 
-import base64
 import html
 import io
 import json
 import math
-import re
 import sys
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 import shapely
 from explorer_traces import MINCOL_OPTIONS
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from PIL import Image
+from player_helpers import players, replay, rgb
 
 from namo_edu.model import Push, PushOutcome
 from namo_edu.planners import plan
@@ -600,21 +600,20 @@ def test_to_html_is_a_self_contained_player(rounds: IDBFSExplorer, tmp_path: Pat
     assert "http://" not in page and "https://" not in page
     assert "<script src" not in page and "<link" not in page and "<img src=\"" not in page
     assert "<title>IDBFS &lt;fig4&gt;</title>" in page
-    m = re.search(r"const S = (\[.*?\]); let k", page, re.S)
-    assert m is not None
-    steps = json.loads(m.group(1))
-    assert [s["text"] for s in steps] == rounds.narrations
-    assert [s["header"] for s in steps] == [rounds.header_text(k) for k in range(3)]
-    assert [base64.b64decode(s["png"]) for s in steps] == [rounds.png(k) for k in range(3)]
-    assert 'src = "data:image/png;base64," + s.png' in page
+    (data,) = players(page)  # tests/test_player.py reads the player's pictures back
+    assert [s["text"] for s in data["steps"]] == rounds.narrations
+    assert [s["header"] for s in data["steps"]] == [rounds.header_text(k) for k in range(3)]
+    pictures = replay(data)
+    assert all(np.array_equal(pictures[s["f"]], rgb(rounds.png(k))) for k, s in enumerate(data["steps"]))
+    assert 'data-autofocus="1"' in page  # the page's one player takes the keys at once
 
 
 def test_to_html_of_chosen_steps(tree: SearchTreeExplorer) -> None:
     page = tree.to_html(steps=[196, 197])
-    m = re.search(r"const S = (\[.*?\]); let k", page, re.S)
-    assert m is not None
-    assert [s["text"] for s in json.loads(m.group(1))] == [
+    (data,) = players(page)
+    assert [s["text"] for s in data["steps"]] == [
         "Sub-goal o13 solved with 2 push(es): o14 at 0°, then o13 at 90°.", "Plan found with 2 push(es)."]
+    assert [m[2] for m in data["markers"]] == ["sub-goal solved (step 197)", "plan found (step 198)"]
     assert "http://" not in page and "https://" not in page
 
 

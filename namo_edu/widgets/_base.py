@@ -11,7 +11,6 @@ from __future__ import annotations
 import base64
 import html
 import io
-import json
 import os
 from collections import OrderedDict
 from pathlib import Path
@@ -20,6 +19,21 @@ from typing import Any
 import ipywidgets as W
 
 from ..model import atomic_path
+from ._player import PLAYER_BUDGET, player_fragment, player_page
+
+#: Set to ``1`` in a kernel's environment to make explorers also display their offline
+#: player (``text/html``): for notebooks executed into static pages (the docs site).
+STATIC_PLAYER_ENV = "NAMO_EDU_STATIC_PLAYER"
+
+
+def static_player_requested() -> bool:
+    """Is :data:`STATIC_PLAYER_ENV` set to ``1``? (An explicit switch; nothing is sniffed.)
+
+    Returns
+    -------
+    bool
+    """
+    return os.environ.get(STATIC_PLAYER_ENV) == "1"
 
 #: Play speeds offered (steps per second).
 SPEEDS = {"0.5×": 2000, "1×": 1000, "2×": 500, "4×": 250, "8×": 125}
@@ -149,8 +163,48 @@ class Explorer:
     # ------------------------------------------------------------------ subclass API
 
     def _layout(self) -> list[W.Widget]:
-        return [W.HTML(_CSS), self.header, self.image, self.queue, self.narration, self.timeline,
-                self.slider, self.controls]
+        parts: list[W.Widget] = [W.HTML(_CSS), self.header, self.image]
+        legend = self.legend_html()
+        if legend:
+            box = W.HTML(legend)
+            box.add_class("namo-legend")
+            parts.append(box)
+        return [*parts, self.queue, self.narration, self.timeline, self.slider, self.controls]
+
+    def legend_html(self) -> str:
+        """The legend under the picture (HTML, the same at every step); empty for none.
+
+        Returns
+        -------
+        str
+        """
+        return ""
+
+    def pseudocode(self) -> tuple[str, ...]:
+        """Numbered pseudocode of the algorithm replayed, shown beside the picture; none yet.
+
+        An explorer that returns lines here and a line number from :meth:`pseudocode_line`
+        gets the executed line highlighted at every step (in the offline player).
+
+        Returns
+        -------
+        tuple of str
+        """
+        return ()
+
+    def pseudocode_line(self, k: int) -> int | None:
+        """The pseudocode line (1-based) executed at step ``k``, or None.
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+
+        Returns
+        -------
+        int or None
+        """
+        return None
 
     def render(self, k: int, caption: bool = False) -> bytes:
         """The PNG of step ``k`` (pure in ``k``); with ``caption``, the texts drawn in (exports).
@@ -287,13 +341,21 @@ class Explorer:
         return [self.narration_text(k) for k in range(self.n_steps)]
 
     def _repr_mimebundle_(self, **kwargs: Any) -> Any:
-        """The live widget, plus the current step as PNG and text for pages without a kernel."""
+        """The live widget, plus the current step as PNG and text for pages without a kernel.
+
+        With ``NAMO_EDU_STATIC_PLAYER=1`` in the kernel's environment (the documentation
+        build sets it, see ``docs/conf.py``) the bundle also holds the offline player of
+        every step (:meth:`player_html`) as ``text/html``, for a static page to show in place
+        of the widget; JupyterLab and Voilà still show the live widget.
+        """
         bundle = self.widget._repr_mimebundle_(**kwargs)
         data = bundle[0] if isinstance(bundle, tuple) else bundle
         if isinstance(data, dict):
             data = dict(data)
             data["image/png"] = base64.b64encode(self.png(self.cursor)).decode("ascii")
             data["text/plain"] = f"{self.header_text(self.cursor)}: {self.narration_text(self.cursor)}"
+            if static_player_requested():
+                data["text/html"] = self.player_html()
             return (data, bundle[1]) if isinstance(bundle, tuple) else data
         return bundle
 
@@ -364,9 +426,35 @@ class Explorer:
                            duration=int(1000 * seconds_per_step), loop=0)
         return Path(path)
 
+    def player_html(self, steps: range | list[int] | None = None,
+                    max_bytes: int | None = PLAYER_BUDGET) -> str:
+        """The steps as an offline player to put in any HTML page (no kernel, no network).
+
+        The same header, picture, legend, queue, narration and timeline markers as the
+        widget, with ``|◀ first``, ``◀ Back``, ``Step ▶``, ``last ▶|``, Play, a speed, the
+        slider and the keys (← →, Home, End, space); the markers are buttons that jump to
+        their step. Pictures are stored losslessly and only where they change (see
+        :mod:`namo_edu.widgets._player`); it starts at the step the explorer shows.
+
+        Parameters
+        ----------
+        steps
+            Which steps (all by default).
+        max_bytes
+            The budget of the fragment; over it, only the steps around the timeline markers
+            are kept and a note under the player says which. None: no budget.
+
+        Returns
+        -------
+        str
+            A ``<div class="namo-player">`` with its data and script.
+        """
+        return player_fragment(self, self._steps(steps), max_bytes=max_bytes)
+
     def to_html(self, path: str | os.PathLike[str] | None = None,
-                steps: range | list[int] | None = None, title: str = "namo_edu explorer") -> str:
-        """A static, offline HTML player of the steps (pictures embedded, no server).
+                steps: range | list[int] | None = None, title: str = "namo_edu explorer",
+                max_bytes: int | None = None) -> str:
+        """A static, offline HTML page holding the player of :meth:`player_html`.
 
         Parameters
         ----------
@@ -376,51 +464,17 @@ class Explorer:
             Which steps (all by default).
         title
             The page title.
+        max_bytes
+            A budget for the player (see :meth:`player_html`); None (the default): every
+            step asked for.
 
         Returns
         -------
         str
             The page.
         """
-        ks = self._steps(steps)
-        data = [{"png": base64.b64encode(self.png(k)).decode("ascii"), "header": self.header_text(k),
-                 "text": self.narration_text(k)} for k in ks]
-        page = _PLAYER.replace("__TITLE__", html.escape(title)).replace(
-            "__STEPS__", json.dumps(data).replace("</", "<\\/"))
+        page = player_page(self.player_html(steps, max_bytes=max_bytes), title)
         if path is not None:
             with atomic_path(path) as tmp:
                 tmp.write_text(page, encoding="utf-8")
         return page
-
-
-_PLAYER = """<!doctype html>
-<html lang="en"><head><meta charset="utf-8"><title>__TITLE__</title>
-<style>body{font-family:sans-serif;max-width:1000px;margin:1em auto}
-#img{max-width:100%;border:1px solid #ccc}#header{font-weight:600}
-#text{min-height:3em}button{font-size:15px;margin-right:4px}</style></head>
-<body><h1>__TITLE__</h1>
-<div id="header"></div><img id="img" alt=""><p id="text" aria-live="polite"></p>
-<div><button id="first" title="first step">|&#x25C0; first</button><button id="back">&#x25C0; Back</button>
-<button id="step">Step &#x25B6;</button><button id="last" title="last step">last &#x25B6;|</button>
-<button id="play">Play</button>
-<input id="slider" type="range" min="0" value="0" style="width:50%" aria-label="step"></div>
-<p><small>Keys: &larr; / &rarr; step, Home / End, space plays. Made by namo_edu.</small></p>
-<script>
-const S = __STEPS__; let k = 0, timer = null;
-const $ = (id) => document.getElementById(id);
-$("slider").max = S.length - 1;
-function show(i) { k = Math.max(0, Math.min(S.length - 1, i)); const s = S[k];
-  $("img").src = "data:image/png;base64," + s.png; $("img").alt = s.text;
-  $("header").textContent = s.header; $("text").textContent = s.text; $("slider").value = k; }
-function play() { if (timer) { clearInterval(timer); timer = null; $("play").textContent = "Play"; return; }
-  $("play").textContent = "Pause";
-  timer = setInterval(() => { if (k >= S.length - 1) play(); else show(k + 1); }, 1000); }
-$("first").onclick = () => show(0); $("back").onclick = () => show(k - 1);
-$("step").onclick = () => show(k + 1); $("last").onclick = () => show(S.length - 1);
-$("play").onclick = play; $("slider").oninput = (e) => show(+e.target.value);
-document.addEventListener("keydown", (e) => { if (e.key === "ArrowRight") show(k + 1);
-  else if (e.key === "ArrowLeft") show(k - 1); else if (e.key === "Home") show(0);
-  else if (e.key === "End") show(S.length - 1); else if (e.key === " ") { e.preventDefault(); play(); } });
-show(0);
-</script></body></html>
-"""

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import ipywidgets as W
-
 from ..model import Pose
 from ..planners import subgoals_along
 from ..trace import SearchTrace
@@ -93,10 +91,16 @@ class RRTExplorer(Explorer):
         return figure_png(rrt_figure(self.trace, i, handoff=handoff, subgoals=names,
                                      caption=self.caption(k) if caption else "", legend=caption))
 
-    def _layout(self) -> list[W.Widget]:
+    def legend_html(self) -> str:
+        """The legend of the two trees, the path, the hand-off and the ladder.
+
+        Returns
+        -------
+        str
+        """
         from ..viz import COLOURS, OKABE_ITO
 
-        legend = W.HTML(
+        return (
             "<small><b>world:</b> "
             f'<span style="color:{OKABE_ITO["bluish_green"]}">━ start tree (thick)</span> · '
             f'<span style="color:{OKABE_ITO["reddish_purple"]}">─ goal tree (thin)</span> · '
@@ -105,9 +109,6 @@ class RRTExplorer(Explorer):
             "numbers: the sub-goals in order · <b>ladder:</b> bar = body area, "
             f'<span style="color:{OKABE_ITO["bluish_green"]}">■ ✓ found a path</span>, '
             f'<span style="color:{OKABE_ITO["vermillion"]}">▨ ✗ failed</span></small>')
-        legend.add_class("namo-legend")
-        base = super()._layout()
-        return [*base[:3], legend, *base[3:]]
 
     def header_text(self, k: int) -> str:
         i, handoff = self.steps_[k]

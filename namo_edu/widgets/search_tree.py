@@ -133,7 +133,13 @@ class SearchTreeExplorer(Explorer):
 
     # ------------------------------------------------------------------ layout
 
-    def _legend_html(self) -> str:
+    def legend_html(self) -> str:
+        """The tree's legend: each outcome's marker, colour, icon and words.
+
+        Returns
+        -------
+        str
+        """
         from ..views import OUTCOME_STYLE
 
         glyph = {"o": "●", "*": "★", "^": "▲", "X": "✖", "x": "×", "s": "■", "D": "◆"}
@@ -143,16 +149,14 @@ class SearchTreeExplorer(Explorer):
                 "beyond the IDBFS depth</small>")
 
     def _layout(self) -> list[W.Widget]:
-        legend = W.HTML(self._legend_html())
-        legend.add_class("namo-legend")
         quiz = W.VBox([self.question_text, W.HBox([self.guess, self.check_btn]), self.feedback])
         own = W.VBox([W.HBox([self.try_object, self.try_angle, self.try_btn]), self.try_text,
                       self.try_image])
         extras = W.Accordion(children=[quiz, own])
         extras.set_title(0, "Predict, then reveal")
         extras.set_title(1, "Try your own push")
-        base = super()._layout()[:-1]
-        return [*base[:3], legend, *base[3:], W.HBox([self.controls, self.node_picker]), extras]
+        base = super()._layout()[:-1]  # the controls go in a row with the node picker
+        return [*base, W.HBox([self.controls, self.node_picker]), extras]
 
     # ------------------------------------------------------------------ the step
 
