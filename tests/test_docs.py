@@ -4,7 +4,10 @@ The first group reads ``docs/paper_map.md`` and checks that every ``namo_edu`` o
 links to exists, that every ``tests/…::test_…`` it names is a test function, that it covers
 each part of the paper the map must cover, and that the numbers it quotes are the
 package's defaults. The second group builds the site once (``docs_build.session_site``,
-``sphinx-build -W --keep-going``, notebooks executed in fast mode) and checks the pages.
+``sphinx-build -W --keep-going``, notebooks executed in fast mode) and checks the pages; the
+third checks that they read offline: each tutorial explorer is an offline player within its
+budget, no page is over 5 MB, MathJax comes from the site itself
+(``tests/browser/test_docs_site.py`` opens the pages in chromium).
 """
 
 from __future__ import annotations
@@ -19,6 +22,9 @@ from typing import Any
 
 import pytest
 from docs_build import ROOT, SiteBuild, session_site
+from player_helpers import player_sizes, players
+
+from namo_edu.widgets._player import PLAYER_BUDGET
 
 pytestmark = pytest.mark.docs
 
@@ -257,3 +263,61 @@ def test_every_notebook_becomes_a_tutorial_page(built: Path) -> None:
         assert f'href="{stem}.html"' in index, stem
     if not notebooks:
         assert "No tutorial notebooks yet" in index
+
+
+# ---------------------------------------------------------------------------- offline reading
+
+#: Tutorials whose explorers must be steppable on the page (an offline player each).
+PLAYER_PAGES = ["02_placement", "03_level1_search", "04_level2_search", "05_iterative_deepening",
+                "06_shrinking_rrt", "07_minimal_collision"]
+PAGE_LIMIT = 5_000_000  # bytes: the largest page of the site
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+
+
+def html_pages(built: Path) -> list[Path]:
+    return sorted(p for p in built.rglob("*.html") if "_static" not in p.parts)
+
+
+@pytest.mark.parametrize("stem", PLAYER_PAGES)
+def test_tutorial_explorers_are_offline_players_within_budget(built: Path, stem: str) -> None:
+    if not (ROOT / "notebooks" / f"{stem}.ipynb").exists():
+        pytest.skip(f"notebooks/{stem}.ipynb is gone")
+    html = page(built, f"tutorials/{stem}.html")
+    sizes = player_sizes(html)
+    assert sizes, f"{stem}: no offline player on the page (its explorer shows as a still picture)"
+    assert max(sizes) <= PLAYER_BUDGET, f"{stem}: players of {sizes} bytes"
+    for data in players(html):
+        assert len(data["steps"]) > 1 and data["frames"][0]["key"]
+    # the page shows players, not live widgets: no widget state, no widget manager from a CDN
+    if WIDGET_VIEW not in html:
+        assert "widget-state+json" not in html and "html-manager" not in html
+
+
+def test_the_level2_player_holds_every_step(built: Path) -> None:
+    (data,) = players(page(built, "tutorials/04_level2_search.html"))
+    assert len(data["steps"]) == 198 and data["note"] == ""
+    assert data["steps"][0]["header"] == "IDBFS depth 0 · step 1/198"
+    assert any(m[2].startswith("Level 2 reached") for m in data["markers"])
+
+
+def test_the_largest_page_is_at_most_5_mb(built: Path) -> None:
+    sizes = {p.relative_to(built).as_posix(): p.stat().st_size for p in html_pages(built)}
+    largest = max(sizes, key=sizes.__getitem__)
+    assert sizes[largest] <= PAGE_LIMIT, f"{largest}: {sizes[largest]} bytes"
+
+
+def test_math_is_served_by_the_site_itself(built: Path) -> None:
+    with_math = 0
+    for path in html_pages(built):
+        html = path.read_text(encoding="utf-8")
+        scripts = re.findall(r'<script[^>]+src="([^"]*mathjax[^"]*)"', html, re.IGNORECASE)
+        assert all(not s.startswith(("http:", "https:", "//")) for s in scripts), (path.name, scripts)
+        for src in scripts:
+            assert (path.parent / src.split("?")[0]).resolve().is_file(), (path.name, src)
+        if 'class="math' in html:
+            assert scripts, f"{path.name} shows math but loads no MathJax"
+            with_math += 1
+    assert with_math >= 6
+    fonts = built / "_static" / "mathjax" / "output" / "chtml" / "fonts" / "woff-v2"
+    assert (fonts / "MathJax_Main-Regular.woff").is_file()
+    assert (built / "_static" / "mathjax" / "input" / "tex" / "extensions" / "ams.js").is_file()

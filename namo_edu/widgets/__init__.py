@@ -10,8 +10,10 @@
 Every explorer has the controls ``|◀ first``, ``◀ Back``, ``Step ▶``, ``last ▶|``, Play with
 a speed, and a slider; it starts paused; ``step()``, ``back()``, ``goto(k)`` do what the
 buttons do; and ``save_pngs``, ``save_gif`` and ``to_html`` export its steps (an offline
-HTML player).
-Display one by leaving it as the last expression of a notebook cell.
+HTML player; ``player_html`` is that player for any page).
+Display one by leaving it as the last expression of a notebook cell. Executed with
+``NAMO_EDU_STATIC_PLAYER=1`` (as the documentation build does), the cell's output also holds
+the offline player, which a static page shows in place of the live widget.
 """
 
 from ._base import Explorer

@@ -82,6 +82,12 @@ class Explorer:
         The picture of the current step (class ``namo-view``).
     widget : ipywidgets.VBox
         Everything, for display.
+
+    Notes
+    -----
+    A page without a kernel cannot step the widget: :meth:`player_html` is the same view as
+    an offline player holding every step, and a notebook executed with
+    ``NAMO_EDU_STATIC_PLAYER=1`` displays it beside the widget (see :meth:`_repr_mimebundle_`).
     """
 
     cache_size = 128
@@ -434,7 +440,7 @@ class Explorer:
         widget, with ``|◀ first``, ``◀ Back``, ``Step ▶``, ``last ▶|``, Play, a speed, the
         slider and the keys (← →, Home, End, space); the markers are buttons that jump to
         their step. Pictures are stored losslessly and only where they change (see
-        :mod:`namo_edu.widgets._player`); it starts at the step the explorer shows.
+        ``namo_edu/widgets/_player.py``); it starts at the step the explorer shows.
 
         Parameters
         ----------

@@ -363,7 +363,7 @@ PLAYER_CSS = """
 .namo-player .namo-pseudocode { font-family: monospace; font-size: 13px; margin: 4px 0; }
 .namo-player .namo-pseudocode li.namo-current { background: #F0E442; font-weight: 700; }
 .namo-player .namo-timeline { position: relative; height: 22px; border-bottom: 1px solid #999;
-  margin: 4px 0; }
+  margin: 4px 10px; }
 .namo-player .namo-timeline button { position: absolute; top: 0; transform: translateX(-50%);
   border: 0; background: none; padding: 0; font-size: 13px; line-height: 20px; cursor: pointer;
   color: inherit; }
