@@ -73,6 +73,9 @@ def test_the_texts_are_the_widgets(tree: SearchTreeExplorer, window: dict) -> No
     # markers: (player index, symbol, label with the explorer's own step number)
     assert [WINDOW.index(54), "⊣", "blocking object found (step 55)"] in window["markers"]
     assert window["note"] == "" and window["code"] == [] and {s["line"] for s in window["steps"]} == {None}
+    # what only the live widget does is said under the player
+    assert window["live"] == tree.player_note() and "Try your own push" in window["live"]
+    assert f'<p class="namo-note">{window["live"]}</p>' in tree.player_html(steps=[0, 1])
 
 
 def test_the_player_starts_where_the_explorer_is() -> None:

@@ -87,7 +87,7 @@ class Explorer:
     -----
     A page without a kernel cannot step the widget: :meth:`player_html` is the same view as
     an offline player holding every step, and a notebook executed with
-    ``NAMO_EDU_STATIC_PLAYER=1`` displays it beside the widget (see :meth:`_repr_mimebundle_`).
+    ``NAMO_EDU_STATIC_PLAYER=1`` displays it beside the widget (see ``_repr_mimebundle_``).
     """
 
     cache_size = 128
@@ -183,6 +183,16 @@ class Explorer:
         Returns
         -------
         str
+        """
+        return ""
+
+    def player_note(self) -> str:
+        """A sentence under the offline player: what the live widget offers beyond it.
+
+        Returns
+        -------
+        str
+            Empty when the player shows everything the widget does.
         """
         return ""
 

@@ -234,7 +234,8 @@ def player_data(explorer: Explorer, steps: Sequence[int], note: str = "") -> dic
     steps
         Which of its steps (0-based, in order).
     note
-        A sentence shown under the player.
+        Which steps the player holds, if not all (shown under it, before the explorer's
+        :meth:`~namo_edu.widgets.Explorer.player_note`).
 
     Returns
     -------
@@ -253,7 +254,7 @@ def player_data(explorer: Explorer, steps: Sequence[int], note: str = "") -> dic
     start = index.get(explorer.cursor, 0)
     return {"w": film.width, "h": film.height, "frames": film.frames, "steps": texts, "markers": markers,
             "start": start, "legend": explorer.legend_html(), "code": code, "note": note,
-            "speeds": list(_speeds().items())}
+            "live": explorer.player_note(), "speeds": list(_speeds().items())}
 
 
 def _speeds() -> dict[str, int]:
@@ -318,8 +319,9 @@ def _fragment(data: dict[str, Any]) -> str:
     return (_FRAGMENT.replace("__ID__", digest)
             .replace("__LEGEND__", data["legend"])
             .replace("__LEGEND_HIDDEN__", "" if data["legend"] else " hidden")
-            .replace("__NOTE_HIDDEN__", "" if data["note"] else " hidden")
-            .replace("__NOTE__", html.escape(data["note"], quote=False))
+            .replace("__NOTE_HIDDEN__", "" if data["note"] or data["live"] else " hidden")
+            .replace("__NOTE__", html.escape(" ".join(t for t in (data["note"], data["live"]) if t),
+                                             quote=False))
             .replace("__CSS__", PLAYER_CSS)
             .replace("__SCRIPT__", PLAYER_JS)
             .replace("__DATA__", _json(data)))

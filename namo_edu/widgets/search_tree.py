@@ -148,6 +148,11 @@ class SearchTreeExplorer(Explorer):
         return ("<small><b>tree:</b> " + " · ".join(items) + " · ◯ ring: the current node · grey band: "
                 "beyond the IDBFS depth</small>")
 
+    def player_note(self) -> str:
+        return ("In a notebook this explorer also shows any tree node's state (show node), asks "
+                "which object will block the next push (Predict, then reveal) and simulates a push "
+                "of your own (Try your own push).")
+
     def _layout(self) -> list[W.Widget]:
         quiz = W.VBox([self.question_text, W.HBox([self.guess, self.check_btn]), self.feedback])
         own = W.VBox([W.HBox([self.try_object, self.try_angle, self.try_btn]), self.try_text,
