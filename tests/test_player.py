@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from player_helpers import decode, player_sizes, players, replay, rgb
 
+from namo_edu.pseudocode import Listing, listing_html
 from namo_edu.scenarios import fig3_scene
 from namo_edu.trace import SearchTrace
 from namo_edu.widgets import IDBFSExplorer, PlacementExplorer, SearchTreeExplorer
@@ -72,7 +73,10 @@ def test_the_texts_are_the_widgets(tree: SearchTreeExplorer, window: dict) -> No
     assert window["legend"] == tree.legend_html() and "sub-goal solved" in window["legend"]
     # markers: (player index, symbol, label with the explorer's own step number)
     assert [WINDOW.index(54), "⊣", "blocking object found (step 55)"] in window["markers"]
-    assert window["note"] == "" and window["code"] == [] and {s["line"] for s in window["steps"]} == {None}
+    assert window["note"] == ""
+    # the pseudocode: the listings once, and each step's line per listing (Algorithm 3, push search)
+    assert window["code"] == listing_html(tree.pseudocode())
+    assert [s["lines"] for s in window["steps"]] == [list(tree.pseudocode_lines(k)) for k in WINDOW]
     # what only the live widget does is said under the player
     assert window["live"] == tree.player_note() and "Try your own push" in window["live"]
     assert f'<p class="namo-note">{window["live"]}</p>' in tree.player_html(steps=[0, 1])
@@ -115,15 +119,21 @@ def test_over_its_budget_it_keeps_the_steps_around_the_markers(tree: SearchTreeE
 
 def test_pseudocode_lines_reach_the_player(fig4: SearchTrace) -> None:
     class WithCode(IDBFSExplorer):
-        def pseudocode(self) -> tuple[str, ...]:
-            return ("for d = 0, 1, …", "  search to depth d")
+        def pseudocode(self) -> tuple[Listing, ...]:
+            return (Listing("toy", "A toy", "TOY()", ("for d = 0, 1, …", "  search to depth d")),)
 
-        def pseudocode_line(self, k: int) -> int | None:
-            return 1 if k == 0 else 2
+        def pseudocode_lines(self, k: int) -> tuple[int | None, ...]:
+            return (1 if k == 0 else 2,)
 
     (data,) = players(WithCode(fig4).player_html())
-    assert data["code"] == ["for d = 0, 1, …", "  search to depth d"]
-    assert [s["line"] for s in data["steps"]] == [1, 2, 2]
+    assert data["code"].startswith('<div class="namo-code"><div class="namo-listing" data-listing="toy">')
+    assert data["code"].count("<li") == 2 and "namo-current" not in data["code"]  # the script highlights
+    assert [s["lines"] for s in data["steps"]] == [[1], [2], [2]]
+
+
+def test_an_explorer_without_pseudocode_has_an_empty_slot() -> None:
+    (data,) = players(PlacementExplorer(fig3_scene()).player_html(steps=[0, 1]))
+    assert data["code"] == "" and [s["lines"] for s in data["steps"]] == [[], []]
 
 
 def test_only_the_switch_adds_the_player_to_the_display(fig4: SearchTrace,

@@ -18,6 +18,7 @@ from typing import Any
 
 import ipywidgets as W
 
+from .. import pseudocode as pc
 from ..model import atomic_path
 from ._player import PLAYER_BUDGET, player_fragment, player_page
 
@@ -48,8 +49,45 @@ _CSS = """
 .namo-timeline { position: relative; height: 22px; border-bottom: 1px solid #999; }
 .namo-timeline span { position: absolute; top: 0; font-size: 13px; transform: translateX(-50%); }
 .namo-timeline span.namo-cursor { top: -2px; color: #000; font-weight: 700; }
-</style>
+""" + pc.CSS + """</style>
 """
+
+
+def control_layout(width: str = "auto") -> W.Layout:
+    """The layout of a control in the explorer's rows: its own width, never squeezed.
+
+    A flex row shrinks its items when it runs out of room, and a button then cuts its label
+    short ("|◀ …"): controls keep their width (``flex: 0 0 auto``) and the rows wrap instead.
+
+    Parameters
+    ----------
+    width
+        A CSS width; ``auto`` (the default): as wide as the label.
+
+    Returns
+    -------
+    ipywidgets.Layout
+    """
+    return W.Layout(width=width, flex="0 0 auto")
+
+
+def wrapping_row(children: list[W.Widget]) -> W.HBox:
+    """A row of controls that wraps onto a second line rather than squeezing them.
+
+    Parameters
+    ----------
+    children
+        The widgets of the row.
+
+    Returns
+    -------
+    ipywidgets.HBox
+    """
+    return W.HBox(children, layout=W.Layout(flex_flow="row wrap", align_items="center"))
+
+
+#: Dropdowns and sliders: the description as wide as its words (ipywidgets cuts it at 80 px).
+LABEL_STYLE = {"description_width": "initial"}
 
 
 class Explorer:
@@ -69,7 +107,8 @@ class Explorer:
     ----------
     first_btn, back_btn, step_btn, last_btn : ipywidgets.Button
         ``"|◀ first"`` (⏮), ``"◀ Back"``, ``"Step ▶"``, ``"last ▶|"`` (⏭): plain glyphs that
-        every browser font has.
+        every browser font has, each button as wide as its label (the row wraps before a
+        label is cut), with a tooltip.
     play : ipywidgets.Play
         Plays the steps in the browser (linked to the slider there).
     speed : ipywidgets.Dropdown
@@ -78,6 +117,11 @@ class Explorer:
         The cursor (0-based); the arrow keys move it when it has the focus.
     header, narration, queue, timeline : ipywidgets.HTML
         The texts of the current step (CSS classes ``namo-header``, ``namo-narration``, …).
+    code : ipywidgets.HTML
+        The pseudocode of :meth:`pseudocode`, the line executed at this step highlighted
+        (class ``namo-code``, see :func:`namo_edu.pseudocode.listing_html`); beside the
+        picture and its texts, or under them on a narrow page. Empty for an explorer
+        without pseudocode.
     image : ipywidgets.Image
         The picture of the current step (class ``namo-view``).
     widget : ipywidgets.VBox
@@ -97,13 +141,14 @@ class Explorer:
             raise ValueError("an explorer needs at least one step")
         self.n_steps = n_steps
         self._cache: OrderedDict[tuple[Any, ...], bytes] = OrderedDict()
-        self.first_btn = W.Button(description="|◀ first", tooltip="first step", layout=W.Layout(width="auto"))
-        self.back_btn = W.Button(description="◀ Back", tooltip="one step back")
-        self.step_btn = W.Button(description="Step ▶", tooltip="one step forward")
-        self.last_btn = W.Button(description="last ▶|", tooltip="last step", layout=W.Layout(width="auto"))
-        self.play = W.Play(min=0, max=n_steps - 1, value=0, interval=SPEEDS["1×"], description="Play")
+        self.first_btn = W.Button(description="|◀ first", tooltip="first step", layout=control_layout())
+        self.back_btn = W.Button(description="◀ Back", tooltip="one step back", layout=control_layout())
+        self.step_btn = W.Button(description="Step ▶", tooltip="one step forward", layout=control_layout())
+        self.last_btn = W.Button(description="last ▶|", tooltip="last step", layout=control_layout())
+        self.play = W.Play(min=0, max=n_steps - 1, value=0, interval=SPEEDS["1×"], description="Play",
+                           tooltip="play the steps", layout=control_layout())
         self.speed = W.Dropdown(options=list(SPEEDS), value="1×", description="speed",
-                                layout=W.Layout(width="140px"))
+                                layout=control_layout("140px"), style=LABEL_STYLE)
         # No readout: the slider counts from 0, the header ("step 3/198") from 1.
         self.slider = W.IntSlider(min=0, max=n_steps - 1, value=0, description="step", readout=False,
                                   continuous_update=False, layout=W.Layout(width="60%"))
@@ -119,6 +164,8 @@ class Explorer:
         # Natural size (no blurry upscaling), shrunk only to fit a narrow page.
         self.image = W.Image(format="png", layout=W.Layout(width="auto", max_width="100%"))
         self.image.add_class("namo-view")
+        self.code = W.HTML(layout=W.Layout(flex="1 1 360px", min_width="300px", max_width="560px"))
+        self.code.add_class("namo-code-panel")
         self.markers = markers or []
         self.first_btn.on_click(lambda _: self.first())
         self.back_btn.on_click(lambda _: self.back())
@@ -126,8 +173,8 @@ class Explorer:
         self.last_btn.on_click(lambda _: self.last())
         self.speed.observe(self._on_speed, names="value")
         self.slider.observe(lambda _: self.refresh(), names="value")
-        self.controls = W.HBox([self.first_btn, self.back_btn, self.step_btn, self.last_btn,
-                                self.play, self.speed])
+        self.controls = wrapping_row([self.first_btn, self.back_btn, self.step_btn, self.last_btn,
+                                      self.play, self.speed])
         self.widget = W.VBox(self._layout())
 
     # ------------------------------------------------------------------ the cursor
@@ -169,13 +216,23 @@ class Explorer:
     # ------------------------------------------------------------------ subclass API
 
     def _layout(self) -> list[W.Widget]:
-        parts: list[W.Widget] = [W.HTML(_CSS), self.header, self.image]
+        view: list[W.Widget] = [self.image]
         legend = self.legend_html()
         if legend:
             box = W.HTML(legend)
             box.add_class("namo-legend")
-            parts.append(box)
-        return [*parts, self.queue, self.narration, self.timeline, self.slider, self.controls]
+            view.append(box)
+        view += [self.queue, self.narration]
+        if self.pseudocode():  # the pseudocode beside the picture and its texts; under them when narrow
+            from PIL import Image
+
+            width = Image.open(io.BytesIO(self.png(self.cursor))).width  # texts wrap at the picture
+            left = W.VBox(view, layout=W.Layout(flex="0 1 auto", max_width=f"min(100%, {width}px)"))
+            body: list[W.Widget] = [W.HBox([left, self.code], layout=W.Layout(
+                flex_flow="row wrap", align_items="flex-start", grid_gap="4px 16px"))]
+        else:
+            body = view
+        return [W.HTML(_CSS), self.header, *body, self.timeline, self.slider, self.controls]
 
     def legend_html(self) -> str:
         """The legend under the picture (HTML, the same at every step); empty for none.
@@ -196,20 +253,25 @@ class Explorer:
         """
         return ""
 
-    def pseudocode(self) -> tuple[str, ...]:
-        """Numbered pseudocode of the algorithm replayed, shown beside the picture; none yet.
+    def pseudocode(self) -> tuple[pc.Listing, ...]:
+        """The pseudocode of the algorithm replayed, shown beside the picture (none by default).
 
-        An explorer that returns lines here and a line number from :meth:`pseudocode_line`
-        gets the executed line highlighted at every step (in the offline player).
+        Outermost first: a listing, then the one it calls (Algorithm 3, then the push search
+        of Algorithms 1–2). An explorer that returns listings here and their lines from
+        :meth:`pseudocode_lines` gets the line executed highlighted at every step, in the
+        widget (:attr:`code`) and in the offline player.
 
         Returns
         -------
-        tuple of str
+        tuple of namo_edu.pseudocode.Listing
         """
         return ()
 
-    def pseudocode_line(self, k: int) -> int | None:
-        """The pseudocode line (1-based) executed at step ``k``, or None.
+    def pseudocode_lines(self, k: int) -> tuple[int | None, ...]:
+        """The line of each listing of :meth:`pseudocode` at step ``k`` (1-based, or None).
+
+        The innermost listing with a line holds the line executed; the lines of the
+        listings before it are the calls it runs in.
 
         Parameters
         ----------
@@ -218,9 +280,47 @@ class Explorer:
 
         Returns
         -------
-        int or None
+        tuple
+            One entry per listing.
         """
-        return None
+        return (None,) * len(self.pseudocode())
+
+    def pseudocode_line(self, k: int) -> tuple[str, int] | None:
+        """The line executed at step ``k``: (listing key, line number), or None.
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+
+        Returns
+        -------
+        tuple or None
+            E.g. ``("push_search", 9)``: line 9 of :data:`namo_edu.pseudocode.PUSH_SEARCH`.
+        """
+        lines = self.pseudocode_lines(k)
+        i = pc.executed(lines)
+        if i is None:
+            return None
+        line = lines[i]
+        assert line is not None
+        return self.pseudocode()[i].key, line
+
+    def pseudocode_html(self, k: int) -> str:
+        """The pseudocode panel of step ``k`` (empty without pseudocode).
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+
+        Returns
+        -------
+        str
+            HTML, see :func:`namo_edu.pseudocode.listing_html`.
+        """
+        listings = self.pseudocode()
+        return pc.listing_html(listings, self.pseudocode_lines(k)) if listings else ""
 
     def render(self, k: int, caption: bool = False) -> bytes:
         """The PNG of step ``k`` (pure in ``k``); with ``caption``, the texts drawn in (exports).
@@ -335,12 +435,13 @@ class Explorer:
         return png
 
     def refresh(self) -> None:
-        """Show the current step: picture, header, narration, queue, timeline."""
+        """Show the current step: picture, header, narration, queue, pseudocode, timeline."""
         k = self.cursor
         self.image.value = self.png(k)
         self.header.value = html.escape(self.header_text(k), quote=False)
         self.narration.value = html.escape(self.narration_text(k), quote=False)
         self.queue.value = self.queue_html(k)
+        self.code.value = self.pseudocode_html(k)
         self.timeline.value = self._timeline_html(k)
 
     def _timeline_html(self, k: int) -> str:

@@ -32,6 +32,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import pseudocode as pc
+
 if TYPE_CHECKING:
     from ._base import Explorer
 
@@ -240,20 +242,23 @@ def player_data(explorer: Explorer, steps: Sequence[int], note: str = "") -> dic
     Returns
     -------
     dict
-        The player's JSON data.
+        The player's JSON data: per step its picture (``f``), texts and pseudocode
+        ``lines`` (one per listing, see :meth:`~namo_edu.widgets.Explorer.pseudocode_lines`);
+        ``code``, the listings' HTML with nothing highlighted (the script highlights).
     """
     film = encode_film([explorer.png(k) for k in steps])
     index = {k: i for i, k in enumerate(steps)}
-    code = list(explorer.pseudocode())
+    listings = explorer.pseudocode()
     texts = []
     for i, k in enumerate(steps):
-        line = explorer.pseudocode_line(k) if code else None
         texts.append({"f": film.step_frame[i], "header": explorer.header_text(k),
-                      "text": explorer.narration_text(k), "queue": explorer.queue_html(k), "line": line})
+                      "text": explorer.narration_text(k), "queue": explorer.queue_html(k),
+                      "lines": list(explorer.pseudocode_lines(k)) if listings else []})
     markers = [[index[s], sym, f"{label} (step {s + 1})"] for s, sym, label in explorer.markers if s in index]
     start = index.get(explorer.cursor, 0)
     return {"w": film.width, "h": film.height, "frames": film.frames, "steps": texts, "markers": markers,
-            "start": start, "legend": explorer.legend_html(), "code": code, "note": note,
+            "start": start, "legend": explorer.legend_html(),
+            "code": pc.listing_html(listings) if listings else "", "note": note,
             "live": explorer.player_note(), "speeds": list(_speeds().items())}
 
 
@@ -316,7 +321,7 @@ def _subset(ks: list[int], marks: list[int], radius: int) -> list[int]:
 
 def _fragment(data: dict[str, Any]) -> str:
     digest = hashlib.sha1(_json(data).encode("utf-8")).hexdigest()[:10]
-    return (_FRAGMENT.replace("__ID__", digest)
+    return (_FRAGMENT.replace("__ID__", digest).replace("__W__", str(int(data["w"])))
             .replace("__LEGEND__", data["legend"])
             .replace("__LEGEND_HIDDEN__", "" if data["legend"] else " hidden")
             .replace("__NOTE_HIDDEN__", "" if data["note"] or data["live"] else " hidden")
@@ -362,8 +367,9 @@ PLAYER_CSS = """
   padding: 0 4px; margin: 1px 2px; font-family: monospace; font-size: 12px; }
 .namo-player .namo-chip.namo-front { border-width: 2px; }
 .namo-player .namo-narration { font-size: 14px; line-height: 1.4; min-height: 2.8em; margin: 4px 0; }
-.namo-player .namo-pseudocode { font-family: monospace; font-size: 13px; margin: 4px 0; }
-.namo-player .namo-pseudocode li.namo-current { background: #F0E442; font-weight: 700; }
+.namo-player .namo-body { display: flex; flex-wrap: wrap; align-items: flex-start; gap: 4px 16px; }
+.namo-player .namo-main { flex: 0 1 auto; max-width: 100%; }
+.namo-player .namo-code { flex: 1 1 360px; min-width: 300px; max-width: 560px; }
 .namo-player .namo-timeline { position: relative; height: 22px; border-bottom: 1px solid #999;
   margin: 4px 10px; }
 .namo-player .namo-timeline button { position: absolute; top: 0; transform: translateX(-50%);
@@ -377,6 +383,9 @@ PLAYER_CSS = """
 .namo-player .namo-note, .namo-player .namo-keys { font-size: 12px; margin: 2px 0; }
 """
 
+#: The pseudocode's styles (:data:`namo_edu.pseudocode.CSS`), scoped to the player.
+PLAYER_CSS += pc.CSS.replace(".namo-code", ".namo-player .namo-code")
+
 #: The player's behaviour. One function per player element: a page may hold several.
 PLAYER_JS = r"""
 (function () {
@@ -386,7 +395,7 @@ PLAYER_JS = r"""
   const canvas = $("namo-view"), ctx = canvas.getContext("2d");
   canvas.width = D.w; canvas.height = D.h;
   const slider = $("namo-slider"), playBtn = root.querySelector("[data-act=play]");
-  const speed = $("namo-speed"), code = $("namo-pseudocode");
+  const speed = $("namo-speed"), code = $("namo-code");
   const n = D.steps.length;
   slider.max = n - 1;
   for (const [label, ms] of D.speeds) {
@@ -408,11 +417,24 @@ PLAYER_JS = r"""
     drawn = f;
     canvas.dataset.frame = f;
   }
-  // The pseudocode slot: shown when the explorer names lines (D.code), one highlighted per step.
-  if (D.code.length) {
-    code.hidden = false;
-    for (const line of D.code) { const li = document.createElement("li"); li.textContent = line;
-      code.appendChild(li); }
+  // The pseudocode (D.code, HTML of namo_edu.pseudocode.listing_html): per step one line per
+  // listing (s.lines); the innermost one is executed (▶, class namo-current), the ones before
+  // it are the calls it runs in (▷, namo-caller) -- as listing_html marks them.
+  const listings = [];
+  if (D.code) {
+    code.outerHTML = D.code;
+    listings.push(...root.querySelectorAll(".namo-code .namo-listing"));
+  }
+  function highlight(lines) {
+    let inner = -1;
+    lines.forEach((l, j) => { if (l !== null) inner = j; });
+    listings.forEach((listing, j) => listing.querySelectorAll("li").forEach((li) => {
+      const on = lines[j] === +li.dataset.line, now = on && j === inner;
+      li.classList.toggle("namo-current", now);
+      li.classList.toggle("namo-caller", on && !now);
+      if (now) li.setAttribute("aria-current", "step"); else li.removeAttribute("aria-current");
+      li.querySelector(".namo-mark").textContent = now ? "\u25B6" : on ? "\u25B7" : " ";
+    }));
   }
   const timeline = $("namo-timeline"), pos = (i) => (100 * i / Math.max(1, n - 1)).toFixed(2) + "%";
   for (const [i, sym, label] of D.markers) {
@@ -431,7 +453,7 @@ PLAYER_JS = r"""
     $("namo-queue").innerHTML = s.queue;
     canvas.setAttribute("aria-label", s.text);
     slider.value = k; cursor.style.left = pos(k); root.dataset.step = k;
-    code.querySelectorAll("li").forEach((li, j) => li.classList.toggle("namo-current", j + 1 === s.line));
+    highlight(s.lines);
     if (loaded) draw(s.f);
   }
   function play() {
@@ -464,11 +486,12 @@ _FRAGMENT = """<div class="namo-player" id="namo-player-__ID__" tabindex="0" dat
 aria-label="step-through player: arrow keys step, Home and End jump, space plays">
 <style>__CSS__</style>
 <div class="namo-header" aria-live="polite"></div>
+<div class="namo-body"><div class="namo-main" style="max-width:min(100%,__W__px)">
 <canvas class="namo-view" role="img" aria-label=""></canvas>
 <div class="namo-legend"__LEGEND_HIDDEN__>__LEGEND__</div>
 <div class="namo-queue"></div>
 <p class="namo-narration" aria-live="polite"></p>
-<ol class="namo-pseudocode" hidden></ol>
+</div><div class="namo-code" hidden></div></div>
 <div class="namo-timeline"></div>
 <input class="namo-slider" type="range" min="0" value="0" aria-label="step">
 <div class="namo-controls"><button type="button" data-act="first" title="first step">|&#x25C0; first</button>\

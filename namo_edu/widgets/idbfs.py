@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from .. import pseudocode as pc
 from ..trace import SearchTrace
 from ..views import figure_png, idbfs_figure, idbfs_rounds, scene_of
 from ._base import Explorer
@@ -13,6 +14,11 @@ class IDBFSExplorer(Explorer):
     Each round starts again from scratch with a deeper limit, so its Level-1 pushes repeat
     the previous round's: the title of each panel counts the pushes per level and how many
     repeat an earlier round's push (same object, angle and start state).
+
+    Beside it, the pseudocode of Algorithm 3 with the line each round ended on highlighted
+    (its last event's line): ``if d = 0: next sample`` for depth 0, ``if it returned
+    failure: next sample`` for a round whose last sub-goal failed, ``return the plan`` for
+    the round that found it.
 
     Parameters
     ----------
@@ -37,6 +43,44 @@ class IDBFSExplorer(Explorer):
         super().__init__(len(self.rounds), [(k, "▮", f"IDBFS depth {r['depth']}")
                                             for k, r in enumerate(self.rounds)])
         self.refresh()
+
+    def pseudocode(self) -> tuple[pc.Listing, ...]:
+        """Algorithm 3, the IDBFS push planner.
+
+        Returns
+        -------
+        tuple of namo_edu.pseudocode.Listing
+        """
+        return (pc.IDBFS,)
+
+    def last_event(self, k: int) -> int:
+        """The index of the last trace event of round ``k`` (where the round ended).
+
+        Parameters
+        ----------
+        k
+            A round (0-based).
+
+        Returns
+        -------
+        int
+        """
+        return (self.rounds[k + 1]["step"] if k + 1 < len(self.rounds) else len(self.trace.events)) - 1
+
+    def pseudocode_lines(self, k: int) -> tuple[int | None, ...]:
+        """The line of Algorithm 3 that round ``k`` ended on: the line of its last event.
+
+        Parameters
+        ----------
+        k
+            A round (0-based).
+
+        Returns
+        -------
+        tuple
+            (line,).
+        """
+        return (pc.line_of(self.trace.events[self.last_event(k)], pc.IDBFS.key),)
 
     def render(self, k: int, caption: bool = False) -> bytes:
         return figure_png(idbfs_figure(self.trace, k, caption=self.caption(k) if caption else ""))

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from .. import pseudocode as pc
 from ..model import Pose
 from ..planners import subgoals_along
-from ..trace import SearchTrace
+from ..trace import SearchTrace, TraceEvent
 from ..views import HANDOFF_STEP, figure_png, rrt_figure, scene_of, shrink_step
 from ._base import Explorer
 
@@ -16,7 +17,8 @@ class RRTExplorer(Explorer):
     showing the start tree and the goal tree (styled apart) and where they met; after each
     attempt that found a path, a hand-off step: the full-size body swept along the path,
     with the objects it overlaps numbered in order along the path — the push planner's
-    sub-goals.
+    sub-goals. Beside it, the pseudocode of the shrinking loop: an attempt that found a path
+    highlights ``return it``, one that failed the shrink step, a hand-off the last line.
 
     Parameters
     ----------
@@ -43,6 +45,8 @@ class RRTExplorer(Explorer):
             if att["success"] and att.get("path"):
                 self.steps_.append((i, True))
         self._subgoals: dict[int, list[str]] = {}
+        self._shrink_events = {int(e.data["attempt"]): e for e in trace.events
+                               if e.kind == "shrink" and "attempt" in e.data}
         self._rung = {i: shrink_step(float(att["area"])) for i, att in enumerate(trace.rrt)}
         marks = [(k, "▽", f"shrink step {self._rung[i]}") for k, (i, h) in enumerate(self.steps_)
                  if not h and self._rung[i] > 0]
@@ -84,6 +88,34 @@ class RRTExplorer(Explorer):
             self._subgoals[i] = (subgoals_along(self.scene, self.trace.states[0], path, *HANDOFF_STEP)
                                  if path else [])
         return self._subgoals[i]
+
+    def pseudocode(self) -> tuple[pc.Listing, ...]:
+        """The shrinking RRT-Connect of Sec. IV-A.
+
+        Returns
+        -------
+        tuple of namo_edu.pseudocode.Listing
+        """
+        return (pc.SHRINKING_RRT,)
+
+    def pseudocode_lines(self, k: int) -> tuple[int | None, ...]:
+        """The line of step ``k``: its attempt's ``shrink`` event's, or the hand-off's.
+
+        Parameters
+        ----------
+        k
+            A step.
+
+        Returns
+        -------
+        tuple
+            (line,).
+        """
+        i, handoff = self.steps_[k]
+        if handoff:
+            return (pc.HANDOFF_LINE,)
+        event = self._shrink_events.get(i) or TraceEvent("shrink", {"success": self.trace.rrt[i]["success"]})
+        return (pc.line_of(event, pc.SHRINKING_RRT.key),)
 
     def render(self, k: int, caption: bool = False) -> bytes:
         i, handoff = self.steps_[k]

@@ -10,10 +10,11 @@ from typing import Any
 import ipywidgets as W
 
 from .. import narration as nar
+from .. import pseudocode as pc
 from ..model import Push, PushOutcome, WorldState
 from ..trace import SearchTrace, TraceNode
 from ..views import figure_png, scene_of, search_figure, tree_nodes
-from ._base import Explorer
+from ._base import LABEL_STYLE, Explorer, control_layout, wrapping_row
 
 SimulateFn = Callable[[WorldState, Push, Any], PushOutcome]
 
@@ -57,6 +58,10 @@ class SearchTreeExplorer(Explorer):
     text, the current node ringed). Under them: the queue strip, the narration, and a
     timeline with markers (IDBFS depth raised ▮, blocking object found ⊣, level raised ▲,
     sub-goal solved ✓, plan found ★).
+
+    Beside them, the pseudocode of Algorithm 3 (IDBFS) and of the push search it calls
+    (Algorithms 1–2), the line each step executes highlighted (▶; ▷ in Algorithm 3: the
+    call it runs in), see :mod:`namo_edu.pseudocode`.
 
     Besides the stepper (see :class:`~namo_edu.widgets.Explorer`):
 
@@ -108,19 +113,23 @@ class SearchTreeExplorer(Explorer):
                  if m.step in self._index]
         # Widgets beyond the stepper: node picker, quiz, try-your-own push.
         self.node_picker = W.Dropdown(options=[("(the step's node)", -1)], value=-1,
-                                      description="show node", layout=W.Layout(width="420px"))
+                                      description="show node", layout=control_layout("420px"),
+                                      style=LABEL_STYLE)
         self.question_text = W.HTML()
         self.question_text.add_class("namo-question")
         movable = [o.name for o in self.scene.obstacles if o.movable]
         self.guess = W.Dropdown(options=[*movable, "wall"], description="your guess",
-                                layout=W.Layout(width="220px"))
-        self.check_btn = W.Button(description="Check")
+                                layout=control_layout("220px"), style=LABEL_STYLE)
+        self.check_btn = W.Button(description="Check", tooltip="check your guess against the trace",
+                                  layout=control_layout())
         self.feedback = W.HTML()
         self.feedback.add_class("namo-feedback")
         self.try_object = W.Dropdown(options=movable, description="object",
-                                     layout=W.Layout(width="200px"))
-        self.try_angle = W.IntSlider(min=0, max=345, step=15, value=0, description="angle (°)")
-        self.try_btn = W.Button(description="Try push")
+                                     layout=control_layout("200px"), style=LABEL_STYLE)
+        self.try_angle = W.IntSlider(min=0, max=345, step=15, value=0, description="angle (°)",
+                                     style=LABEL_STYLE)
+        self.try_btn = W.Button(description="Try push", tooltip="simulate this push from the state shown",
+                                layout=control_layout())
         self.try_image = W.Image(format="png")
         self.try_text = W.HTML()
         self.try_text.add_class("namo-try")
@@ -154,16 +163,40 @@ class SearchTreeExplorer(Explorer):
                 "of your own (Try your own push).")
 
     def _layout(self) -> list[W.Widget]:
-        quiz = W.VBox([self.question_text, W.HBox([self.guess, self.check_btn]), self.feedback])
-        own = W.VBox([W.HBox([self.try_object, self.try_angle, self.try_btn]), self.try_text,
+        quiz = W.VBox([self.question_text, wrapping_row([self.guess, self.check_btn]), self.feedback])
+        own = W.VBox([wrapping_row([self.try_object, self.try_angle, self.try_btn]), self.try_text,
                       self.try_image])
         extras = W.Accordion(children=[quiz, own])
         extras.set_title(0, "Predict, then reveal")
         extras.set_title(1, "Try your own push")
         base = super()._layout()[:-1]  # the controls go in a row with the node picker
-        return [*base, W.HBox([self.controls, self.node_picker]), extras]
+        return [*base, wrapping_row([self.controls, self.node_picker]), extras]
 
     # ------------------------------------------------------------------ the step
+
+    def pseudocode(self) -> tuple[pc.Listing, ...]:
+        """Algorithm 3 (IDBFS), then the push search it calls (Algorithms 1–2).
+
+        Returns
+        -------
+        tuple of namo_edu.pseudocode.Listing
+        """
+        return (pc.IDBFS, pc.PUSH_SEARCH)
+
+    def pseudocode_lines(self, k: int) -> tuple[int | None, ...]:
+        """The lines the step's event executes (:data:`namo_edu.pseudocode.EVENT_LINES`).
+
+        Parameters
+        ----------
+        k
+            An explorer step.
+
+        Returns
+        -------
+        tuple
+            (line of Algorithm 3, line of the push search or None).
+        """
+        return pc.lines_in(self.pseudocode(), self.trace.events[self.event_index(k)])
 
     def event_index(self, k: int | None = None) -> int:
         """The trace event shown at explorer step ``k`` (the current step by default).
