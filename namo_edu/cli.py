@@ -637,6 +637,25 @@ def cmd_export(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_notebooks(args: argparse.Namespace) -> int:
+    """Copy the tutorial notebooks into a folder, to open in Jupyter (:func:`namo_edu.course.copy_notebooks`).
+
+    Parameters
+    ----------
+    args
+        The parsed options: ``folder`` and ``force`` (also overwrite copies the learner changed).
+
+    Returns
+    -------
+    int
+        :data:`EXIT_OK`; a changed copy without ``--force`` is bad input (exit code 2).
+    """
+    from .course import copy_notebooks
+
+    print(copy_notebooks(args.folder, force=args.force).summary())
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``namo-edu`` argument parser, one sub-command per ``cmd_*`` function.
 
@@ -738,6 +757,11 @@ def build_parser() -> argparse.ArgumentParser:
     de.add_argument("-o", "--output", default=".", help="folder for demo.png and demo.gif")
     de.add_argument("--seed", type=int, default=0)
     de.set_defaults(func=cmd_demo)
+
+    nb = sub.add_parser("notebooks", help="copy the tutorial notebooks into a folder, to open in Jupyter")
+    nb.add_argument("folder", help="where to put them (created if missing)")
+    nb.add_argument("--force", action="store_true", help="also overwrite copies you have changed")
+    nb.set_defaults(func=cmd_notebooks)
     return p
 
 
