@@ -162,7 +162,8 @@ API_MODULES = [
     "namo_edu.placement", "namo_edu.push_search", "namo_edu.rrt", "namo_edu.planners",
     "namo_edu.trace", "namo_edu.validate", "namo_edu.experiments", "namo_edu.viz",
 ]
-OPTIONAL_API_MODULES = ["namo_edu.narration", "namo_edu.views", "namo_edu.widgets"]
+OPTIONAL_API_MODULES = ["namo_edu.narration", "namo_edu.pseudocode", "namo_edu.views", "namo_edu.widgets",
+                        "namo_edu.course"]
 LAST_API_MODULES = ["namo_edu.cli"]
 API_MARKER = "<!-- api-modules -->"
 TUTORIALS_MARKER = "<!-- tutorial-notebooks -->"
