@@ -9,6 +9,12 @@ Image with class ``namo-view``. Screenshots go to ``test-artifacts/`` at the rep
 One press changes several widgets, each through its own comm message, so the header can
 change before the narration does: after every press the test waits for the header to change
 and then for header and narration to stay put (see ``_settle``).
+
+Every control's label must be shown whole (no "|◀ …"): each button, description and
+dropdown of the explorer is measured in the page (its text no wider than its box, its box
+inside the explorer's). The pseudocode panel (class ``namo-code``) must highlight the line
+the step executes: the same line as the explorer of the committed Fig. 4 trace, which is
+what notebook 04 plans (``tests/test_trace_offline.py``).
 """
 
 from __future__ import annotations
@@ -24,6 +30,10 @@ pytest.importorskip("playwright.sync_api", reason="needs the browser extra: pip 
 from playwright.sync_api import Locator, Page, expect  # noqa: E402
 
 pytestmark = pytest.mark.browser
+
+from explorer_traces import fig4_trace  # noqa: E402 (tests/, on the path for tests/conftest.py)
+
+from namo_edu.widgets import SearchTreeExplorer  # noqa: E402
 
 SHOTS = Path(os.environ.get("NAMO_EDU_SHOT_DIR") or Path(__file__).resolve().parents[2] / "test-artifacts")
 FIRST_WIDGET_TIMEOUT = 90_000  # ms: the notebook plans on a small scene before the explorer shows
@@ -86,6 +96,60 @@ def _press(button: Locator, header: Locator, narration: Locator) -> tuple[str, s
     return _settle(header, narration)
 
 
+#: Every control of the explorer whose text could be cut: buttons, descriptions, dropdowns.
+_CUT_LABELS = """box => {
+  const cut = [];
+  const outer = box.getBoundingClientRect();
+  for (const el of box.querySelectorAll("button, .widget-label, select, .widget-readout")) {
+    const r = el.getBoundingClientRect();
+    if (r.width === 0 || r.height === 0) continue;  // not shown (a closed accordion)
+    const text = (el.innerText || el.value || "").trim();
+    if (!text) continue;  // an icon-only button (Play's ▶ ■ ↻)
+    if (el.scrollWidth > el.clientWidth + 1 || r.left < outer.left - 1 || r.right > outer.right + 1)
+      cut.push(`${el.tagName.toLowerCase()} "${text}": text ${el.scrollWidth}px in ${el.clientWidth}px, `
+               + `box ${Math.round(r.left)}-${Math.round(r.right)} in ${Math.round(outer.left)}-`
+               + `${Math.round(outer.right)}`);
+  }
+  return cut;
+}"""
+
+
+def _labels_fit(box: Locator) -> None:
+    """Every label of the explorer is shown whole, inside the explorer."""
+    for label in ("|◀ first", "◀ Back", "Step ▶", "last ▶|"):
+        button = _button(box, label)
+        expect(button).to_be_visible()
+        expect(button).to_have_text(label)
+    cut = box.evaluate(_CUT_LABELS)
+    assert not cut, "labels cut short:\n" + "\n".join(cut)
+
+
+def _highlighted(box: Locator) -> tuple[str, int, str]:
+    """The pseudocode line the panel highlights: (listing, line, text), and its marker is ▶."""
+    line = box.locator(".namo-code li.namo-current")
+    expect(line).to_have_count(1)
+    expect(line.locator(".namo-mark")).to_have_text("▶")
+    listing = line.locator("xpath=ancestor::div[contains(@class, 'namo-listing')][1]")
+    return (str(listing.get_attribute("data-listing")), int(line.get_attribute("data-line") or 0),
+            line.locator(".namo-text").inner_text())
+
+
+def _expect_line(box: Locator, step: int) -> None:
+    """The panel highlights what the Fig. 4 explorer highlights at ``step`` (1-based)."""
+    ex = SearchTreeExplorer(fig4_trace())
+    want = ex.pseudocode_line(step - 1)
+    assert want is not None
+    from namo_edu.pseudocode import LISTINGS
+
+    text = LISTINGS[want[0]].lines[want[1] - 1].strip()
+    deadline = time.monotonic() + STEP_TIMEOUT / 1000
+    got = _highlighted(box)
+    while got != (*want, text) and time.monotonic() < deadline:  # its own comm message: may lag
+        time.sleep(0.1)
+        got = _highlighted(box)
+    assert got == (*want, text), f"step {step}: highlighted {got}, not {(*want, text)}"
+
+
 def _screenshot(page: Page, box: Locator, name: str) -> None:
     """Screenshot the page with the whole explorer in view, its top edge first.
 
@@ -111,8 +175,8 @@ def test_voila_level2_step_back(voila_server: str, page: Page) -> None:
     assert k0 == 1, f"explorer starts at step {k0}, not 1: {h0!r}"
     assert n >= 4, f"the trace has only {n} steps; this test steps to 4 and back"
     expect(box.locator("img.namo-view").first).to_be_visible()
-    for label in ("|◀ first", "last ▶|"):
-        expect(_button(box, label)).to_be_visible()
+    _labels_fit(box)
+    _expect_line(box, 1)
     step, back = _button(box, "Step ▶"), _button(box, "◀ Back")
 
     # Step 1 -> 2: the narration is a new sentence
@@ -133,6 +197,7 @@ def test_voila_level2_step_back(voila_server: str, page: Page) -> None:
     expect(narration, "narration after Back differs from the one after the second Step").to_have_text(
         narr2, timeout=STEP_TIMEOUT
     )
+    _expect_line(box, 3)
 
     _screenshot(page, box, "voila_level2.png")
 
@@ -148,7 +213,13 @@ def test_lab_level2_run_all_and_step(lab_server: str, page: Page) -> None:
     h0, _ = _settle(header, narration)
     k0, n = _step_of(h0)
     assert k0 == 1, f"explorer starts at step {k0}, not 1: {h0!r}"
+    _labels_fit(box)
+    _expect_line(box, 1)
     h1, _ = _press(_button(box, "Step ▶"), header, narration)
     assert _step_of(h1) == (2, n), h1
+    _expect_line(box, 2)
+    _press(_button(box, "last ▶|"), header, narration)
+    _expect_line(box, n)  # the plan: Algorithm 3, line 11
+    _labels_fit(box)
 
     _screenshot(page, box, "lab_level2.png")

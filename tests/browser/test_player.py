@@ -67,10 +67,19 @@ def test_exported_player_steps_offline_and_draws_the_widgets_pictures(
     header, narration = player.locator(".namo-header"), player.locator(".namo-narration")
 
     def at(k: int) -> None:
-        """The player shows explorer step ``k``: texts and picture."""
+        """The player shows explorer step ``k``: texts, picture, the pseudocode line highlighted."""
         expect(header).to_have_text(ex.header_text(k))
         expect(narration).to_have_text(ex.narration_text(k))
         assert np.array_equal(_canvas(page), _rgb(ex.png(k))), f"picture of step {k + 1}"
+        key, line = ex.pseudocode_line(k) or ("", 0)
+        current = player.locator(f".namo-listing[data-listing='{key}'] li.namo-current")
+        expect(current).to_have_attribute("data-line", str(line))
+        expect(current.locator(".namo-mark")).to_have_text("▶")
+        expect(player.locator("li.namo-current")).to_have_count(1)
+        lines = ex.pseudocode_lines(k)
+        callers = [str(n) for n, x in zip(lines, ex.pseudocode(), strict=True)
+                   if n is not None and x.key != key]
+        assert player.locator("li.namo-caller").evaluate_all("els => els.map(e => e.dataset.line)") == callers
 
     at(150)
     player.locator("[data-act=step]").click()
