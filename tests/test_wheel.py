@@ -57,7 +57,8 @@ def test_the_wheel_carries_the_notebooks_and_they_run_from_it(tmp_path: Path,
                                                               monkeypatch: pytest.MonkeyPatch) -> None:
     assert UV is not None
     dist = tmp_path / "dist"
-    _run([UV, "build", "--wheel", "--no-build-logs", "-o", str(dist), str(ROOT)], env=_clean_env())
+    _run([UV, "build", "--wheel", "--no-build-logs", "-p", sys.executable, "-o", str(dist), str(ROOT)],
+         env=_clean_env())
     (wheel,) = dist.glob("namo_edu-*.whl")
     with zipfile.ZipFile(wheel) as z:
         shipped = {n: z.read(n) for n in z.namelist() if n.startswith("namo_edu/notebooks/")}
