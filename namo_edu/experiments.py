@@ -1081,7 +1081,28 @@ def _pct(c: float) -> str:
     return f"{round(c * 100, 6):g}"
 
 
-def _paper_cell(planner: str, ablation: str, clutter: float) -> int | None:
+def paper_cell(planner: str, ablation: str, clutter: float) -> int | None:
+    """The paper's successes (out of :data:`PAPER_TRIALS`) in one cell of Table I.
+
+    Parameters
+    ----------
+    planner
+        A planner of :data:`PAPER_TABLE_I`.
+    ablation
+        ``"none"``: the paper ran no ablation.
+    clutter
+        The clutter level, a fraction.
+
+    Returns
+    -------
+    int or None
+        The successes, or None where the paper has no such cell.
+
+    Examples
+    --------
+    >>> paper_cell("mincol", "none", 0.43), paper_cell("mincol", "no-shrink", 0.43)
+    (7, None)
+    """
     if ablation != "none" or planner not in PAPER_TABLE_I:
         return None
     for c, k in zip(PAPER_CLUTTER, PAPER_TABLE_I[planner], strict=True):
@@ -1096,11 +1117,49 @@ def _settings_line(settings: SearchSettings | None) -> str:
     s = settings
     k = ("the number of objects initially on the footprint" if s.pushes_per_object is None
          else str(s.pushes_per_object))
+    cap = "no push distance cap" if s.push_distance is None else f"push distance ≤ {s.push_distance:g} cm"
     return (f"L_max = {s.max_level}, {s.samples} footprint samples per IDBFS depth, {s.directions} push "
-            f"directions, pushes per object k = {k}, push distance ≤ {s.push_distance:g} cm, time limit "
+            f"directions, pushes per object k = {k}, {cap}, time limit "
             f"{s.time_limit:g} s and ≤ {s.max_pushes} simulated pushes per plan, RRT-Connect: "
             f"{s.rrt_iterations} iterations per attempt, step {s.rrt_step:g} cm, edge resolution "
             f"{s.rrt_resolution:g} cm, {s.shortcut} shortcut tries, shrinking {'on' if s.shrink else 'off'}")
+
+
+def reading_text(switches: Mapping[str, Any]) -> str:
+    """Switches of design §1.1 as one line, ``contact=stop, push_cap=none`` (``—`` for none).
+
+    Parameters
+    ----------
+    switches
+        Switch → value, e.g. :meth:`Reading.changes` or a row's ``reading``.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> reading_text({"contact": "stop", "push_cap": None}), reading_text({})
+    ('contact=stop, push_cap=none', '—')
+    """
+    def value(v: Any) -> str:
+        return "none" if v is None else f"{v:g}" if isinstance(v, float) else str(v)
+
+    return ", ".join(f"{k}={value(v)}" for k, v in switches.items()) or "—"
+
+
+def _rows_reading(rows: Sequence[Mapping[str, Any]]) -> str:
+    """The switches the rows were planned under; a switch the rows disagree on is listed per value."""
+    values: dict[str, list[Any]] = {}
+    for r in rows:
+        for k, v in (r["reading"] if isinstance(r["reading"], Mapping) else {}).items():
+            if v not in values.setdefault(k, []):
+                values[k].append(v)
+    if not values:
+        return "not recorded"
+    order = [f for f in Reading.__dataclass_fields__ if f in values] + sorted(set(values) - set(
+        Reading.__dataclass_fields__))
+    return "; ".join(" or ".join(f"`{reading_text({k: v})}`" for v in values[k]) for k in order)
 
 
 def _n_text(summary: Sequence[Summary]) -> str:
@@ -1164,6 +1223,8 @@ def write_table_md(
         "Obstacles* (Sec. V).",
         "",
         f"- Layout: `{layout}` (`scenarios.paper_room(clutter, seed, layout=\"{layout}\")`; design §1).",
+        f"- Reading of the paper's open points (design §1.1): {_rows_reading(rows)} (each row records "
+        "the switches that can change its planner's result).",
         f"- Trials per clutter level: {_trials_line(summary)} (paper: {PAPER_TRIALS}); seeds "
         f"{_seed_range(seeds)}. Trial *i* is the same room for every planner, and the planner's seed is *i*.",
         f"- Parameters: {_settings_line(settings)}.",
@@ -1175,7 +1236,7 @@ def write_table_md(
     order = sorted(set(labels) | {(p, "none") for p in PAPER_TABLE_I}, key=lambda pa: _order(*pa))
     for planner, ablation in order:
         if ablation == "none" and planner in PAPER_TABLE_I:
-            paper = [_paper_cell(planner, ablation, c) for c in levels]
+            paper = [paper_cell(planner, ablation, c) for c in levels]
             lines.append(f"| {PAPER_NAMES[planner]} | paper | "
                          + " | ".join("—" if k is None else f"{k}/{PAPER_TRIALS}" for k in paper) + " |")
         if (planner, ablation) not in labels:
@@ -1237,7 +1298,7 @@ def write_table_csv(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLik
         w.writerow(CSV_HEADER)
         for s in summarise(rows):
             lo, hi = s.interval
-            paper = _paper_cell(s.planner, s.ablation, s.clutter)
+            paper = paper_cell(s.planner, s.ablation, s.clutter)
             w.writerow([s.label, s.planner, s.ablation, s.layout, _pct(s.clutter), s.successes, s.trials,
                         f"{s.rate:.4f}", f"{lo:.4f}", f"{hi:.4f}", f"{s.median_time_s:.4f}",
                         "" if s.median_pushes is None else f"{s.median_pushes:g}",

@@ -201,7 +201,8 @@ def one_at_a_time(base: Reading = DEFAULT) -> list[Reading]:
                 out += [dataclasses.replace(base, name=f"layout=jittered({a:g})", layout=v, jitter=a)
                         for a in (0.5, 1.0)]
                 continue
-            out.append(dataclasses.replace(base, name=f"{key}={v}", **{key: v}))
+            change: dict[str, Any] = {key: v}
+            out.append(dataclasses.replace(base, name=f"{key}={v}", **change))
     # The push cap is a distance, not a word: no cap where the base has one, else 10 cm.
     cap = "none" if base.push_cap is not None else "10"
     out.append(dataclasses.replace(base, name=f"push_cap={cap}", push_cap=None if base.push_cap else 10.0))
