@@ -7,11 +7,12 @@ stderr naming the file, the field and what is wrong — never a traceback.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from . import __version__
 from .model import (
@@ -27,6 +28,9 @@ from .model import (
     save_scenario,
     write_json_atomic,
 )
+
+if TYPE_CHECKING:
+    from .readings import Reading
 
 #: Exit codes of design §4.3, for success, for no plan found or validation failed, and for bad input.
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -73,6 +77,133 @@ def _write_figure(fig: Any, out: Path) -> None:
         save_figure(fig, out)
     except OSError as exc:
         raise UsageError(str(out), "-o", f"cannot be written ({exc.strerror})") from None
+
+
+# ---------------------------------------------------------------------------- readings (design §1.1)
+
+#: The option of each reading switch (design §1.1, §4.3) and what its values mean.
+SWITCH_OPTIONS: dict[str, tuple[str, str]] = {
+    "endpoints": ("--endpoints", "rrt, mincol: fixed, the scenario's start and goal; sampled, each "
+                  "footprint sample draws its own in the start and goal zones"),
+    "contact": ("--contact", "chain: only walls and unpushable objects stop a push; stop: it also ends "
+                "when the pushed object first touches another"),
+    "layout": ("--layout", "the paper room's squares: a grid, scattered at random, or a grid jittered "
+               "by --jitter"),
+    "jitter": ("--jitter", "the jittered grid's amplitude A, 0 (aligned) to 1 (anywhere in its cell); "
+               "with --layout jittered"),
+    "corridor": ("--corridor", "straight: the straight path is 1.5 cm wide (path) or as wide as the "
+                 "robot (body)"),
+    "start_goal": ("--start-goal", "free: the body overlaps no object where possible; room: it fits in "
+                   "the room"),
+    "push_cap": ("--push-cap", "a push's distance cap in cm, or none (termination rules 1 and 2 only)"),
+    "footprint": ("--footprint", "mincol: the body along the densified path (swept) or at the path's "
+                  "waypoints"),
+}
+#: The switches of ``namo-edu plan`` (all but the room's layout, which a scenario file fixes).
+PLAN_SWITCHES = ("endpoints", "contact", "corridor", "start_goal", "push_cap", "footprint")
+#: The switches of ``namo-edu table`` and ``namo-edu readings``: all of them.
+ALL_SWITCHES = tuple(SWITCH_OPTIONS)
+
+
+def add_reading_options(parser: argparse.ArgumentParser, switches: Sequence[str] = ALL_SWITCHES) -> None:
+    """Add the options of the reading switches ``switches`` (design §1.1) to ``parser``.
+
+    Every option defaults to None ("not given"): :func:`reading_from_args` then keeps the
+    base reading's value, which the help text states.
+
+    Parameters
+    ----------
+    parser
+        A sub-command's parser.
+    switches
+        Keys of :data:`SWITCH_OPTIONS`.
+    """
+    from .readings import DEFAULT, SWITCHES
+
+    for key in switches:
+        option, text = SWITCH_OPTIONS[key]
+        default = getattr(DEFAULT, key)
+        shown = "none" if default is None else f"{default:g}" if isinstance(default, float) else default
+        if key in SWITCHES:
+            parser.add_argument(option, choices=SWITCHES[key], help=f"{text} (default {shown})")
+        else:
+            parser.add_argument(option, metavar="A" if key == "jitter" else "CM|none",
+                                help=f"{text} (default {shown})")
+
+
+def reading_from_args(
+    args: argparse.Namespace, base: Reading | None = None, source: str = "namo-edu", *,
+    cap_alias: str | None = None,
+) -> Reading:
+    """The reading ``base`` with the switches given on the command line (design §1.1).
+
+    Parameters
+    ----------
+    args
+        Parsed options of :func:`add_reading_options` (those a command lacks are not given).
+    base
+        The :class:`~namo_edu.readings.Reading` whose values the options replace;
+        :data:`~namo_edu.readings.DEFAULT` if None. Its name is kept.
+    source
+        The file or command named in an error.
+    cap_alias
+        Another option that sets the push cap in cm (``--distance``, ``--push-distance``);
+        giving it and ``--push-cap`` is an error.
+
+    Returns
+    -------
+    Reading
+
+    Raises
+    ------
+    UsageError
+        Naming the option: a push cap that is not a positive number of cm or ``none``, both
+        spellings of the cap, a jitter amplitude outside [0, 1] or without
+        ``--layout jittered``.
+
+    Examples
+    --------
+    >>> args = build_parser().parse_args(["plan", "s.json", "-o", "p.json", "--corridor", "body",
+    ...                                   "--push-cap", "none"])
+    >>> reading_from_args(args).changes()
+    {'corridor': 'body', 'push_cap': None}
+    """
+    import dataclasses
+
+    from .readings import DEFAULT, SWITCHES, ReadingError
+
+    base = DEFAULT if base is None else base
+    changes: dict[str, Any] = {k: getattr(args, k) for k in SWITCHES if getattr(args, k, None) is not None}
+    alias = getattr(args, cap_alias.lstrip("-").replace("-", "_"), None) if cap_alias else None
+    text = getattr(args, "push_cap", None)
+    if text is not None or alias is not None:
+        changes["push_cap"] = _push_cap(source, text, alias, cap_alias)
+    jitter = getattr(args, "jitter", None)
+    if jitter is not None:
+        layout = changes.get("layout", base.layout)
+        if layout != "jittered":
+            raise UsageError(source, "--jitter", f"applies to --layout jittered only, not to {layout}")
+        try:
+            changes["jitter"] = float(jitter)
+        except ValueError:
+            changes["jitter"] = math.nan
+        if not 0.0 <= changes["jitter"] <= 1.0:
+            raise UsageError(source, "--jitter", f"must be an amplitude in [0, 1], got {jitter!r}")
+    try:
+        return dataclasses.replace(base, **changes)
+    except ReadingError as exc:  # a value argparse's choices let through: none today
+        option = SWITCH_OPTIONS.get(exc.field, ("--" + exc.field.replace("_", "-"), ""))[0]
+        raise UsageError(source, option, exc.problem) from None
+
+
+def _named(reading: Reading) -> Reading:
+    """The reading named by its changed switches (``default`` when none changed)."""
+    import dataclasses
+
+    from .readings import reading_text
+
+    changes = reading.changes()
+    return dataclasses.replace(reading, name=reading_text(changes) if changes else "default")
 
 
 # ---------------------------------------------------------------------------- commands
@@ -136,28 +267,27 @@ def _simulate(scene: Scenario, obj: str, angle: float, cap: float | None,
     return World(scene, physics).simulate_push(scene.initial_state(), Push(obj, angle))
 
 
-def _push_cap(scene: Scenario, distance: float | None, push_cap: str | None) -> float | None:
-    """The cap of ``namo-edu push``: ``--distance`` or ``--push-cap`` (one of them), else 10 cm."""
-    from .physics import PhysicsSettings
-
-    if distance is not None and push_cap is not None:
-        raise UsageError(scene.name, "--push-cap", "give either --push-cap or --distance, not both "
+def _push_cap(
+    source: str, text: str | None, distance: float | None, distance_option: str | None,
+) -> float | None:
+    """A push cap (cm; None: no cap) from ``--push-cap CM|none`` or its other spelling, one of the two."""
+    if distance is not None and text is not None:
+        raise UsageError(source, "--push-cap", f"give either --push-cap or {distance_option}, not both "
                          "(both set the push's cap)")
     if distance is not None:
         if not (math.isfinite(distance) and distance > 0):
-            raise UsageError(scene.name, "--distance", f"must be a positive number of cm, got {distance!r}")
+            raise UsageError(source, distance_option or "--push-cap",
+                             f"must be a positive number of cm, got {distance!r}")
         return distance
-    if push_cap is None:
-        return PhysicsSettings().max_distance
-    if push_cap.strip().lower() == "none":
+    assert text is not None
+    if text.strip().lower() == "none":
         return None
     try:
-        cap = float(push_cap)
+        cap = float(text)
     except ValueError:
         cap = math.nan
     if not (math.isfinite(cap) and cap > 0):
-        raise UsageError(scene.name, "--push-cap",
-                         f"must be a positive number of cm or 'none', got {push_cap!r}")
+        raise UsageError(source, "--push-cap", f"must be a positive number of cm or 'none', got {text!r}")
     return cap
 
 
@@ -186,9 +316,10 @@ def cmd_push(args: argparse.Namespace) -> int:
     """
     scene = load_scenario(args.scenario)
     out = _check_output(args.output, (".json",))
-    cap = _push_cap(scene, args.distance, args.push_cap)
-    outcome = _simulate(scene, args.object, args.angle, cap, args.contact)
-    reading = {"contact": args.contact, "push_cap": cap}
+    chosen = reading_from_args(args, source=scene.name, cap_alias="--distance")
+    cap = chosen.push_cap
+    outcome = _simulate(scene, args.object, args.angle, cap, chosen.contact)
+    reading = {"contact": chosen.contact, "push_cap": cap}
     try:
         write_json_atomic(out, push_outcome_to_dict(scene, outcome, reading))
     except OSError as exc:
@@ -205,8 +336,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
     Parameters
     ----------
     args
-        The parsed options: ``scenario``, ``planner``, ``seed``, ``output``, ``trace`` and
-        the search settings (``max_level``, ``samples``, ``directions`` …).
+        The parsed options: ``scenario``, ``planner``, ``seed``, ``output``, ``trace``, the
+        search settings (``max_level``, ``samples``, ``directions`` …) and the reading
+        switches of :data:`PLAN_SWITCHES` (design §1.1; the push cap as ``--push-cap`` or
+        ``--push-distance``, one of the two). The plan file and the trace record the
+        reading under ``reading``.
 
     Returns
     -------
@@ -230,18 +364,18 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.planner not in PLANNERS:
         raise PlanError(args.scenario, "--planner",
                         f"unknown planner {args.planner!r} (known: {', '.join(PLANNERS)})")
-    settings = SearchSettings(
+    reading = reading_from_args(args, source=args.scenario, cap_alias="--push-distance")
+    settings = reading.search(SearchSettings(
         max_level=args.max_level, samples=args.samples, directions=args.directions,
         pushes_per_object=args.pushes_per_object, time_limit=args.time_limit,
-        max_pushes=args.max_pushes, push_distance=args.push_distance,
-        rrt_iterations=args.rrt_iterations, rrt_attempt_time=args.rrt_attempt_time,
-        shrink=not args.no_shrink,
-    )
+        max_pushes=args.max_pushes, rrt_iterations=args.rrt_iterations,
+        rrt_attempt_time=args.rrt_attempt_time, shrink=not args.no_shrink,
+    ))
     try:
         settings.check(args.scenario)
     except SearchOptionError as exc:
         raise UsageError(args.scenario, "--" + exc.field.replace("_", "-"), exc.problem) from None
-    result = plan(scene, args.planner, args.seed, settings)
+    result = plan(scene, args.planner, args.seed, settings, physics=reading.physics())
     if trace_out is not None:  # the trace first: a failure then leaves no plan behind
         try:
             result.trace.save(trace_out)
@@ -254,11 +388,74 @@ def cmd_plan(args: argparse.Namespace) -> int:
     st = result.stats
     summary = (f"{len(result.pushes)} pushes, {st['pushes_simulated']} simulated, "
                f"{st['nodes']} nodes, {st['time_s']:.2f} s")
+    if reading.changes():
+        from .readings import reading_text
+
+        summary += f"; reading {reading_text(reading.changes())}"
     if result.success:
         print(f"wrote {out}: {args.planner} plan for {scene.name}: {summary}")
         return EXIT_OK
     print(f"wrote {out}: no plan for {scene.name}: {result.reason} ({summary})", file=sys.stderr)
     return EXIT_FAILED
+
+
+def _add_run_options(parser: argparse.ArgumentParser, trials_default: str) -> None:
+    """The options of a Table I run, shared by ``namo-edu table`` and ``namo-edu readings``."""
+    parser.add_argument("--trials", type=int, help=f"trials per clutter level ({trials_default})")
+    parser.add_argument("--clutter", help="comma-separated levels, e.g. 18,37,43,49,56")
+    parser.add_argument("--planners", help="comma-separated: rrt,straight,mincol")
+    parser.add_argument("--jobs", type=int, default=1, help="worker processes")
+    parser.add_argument("--max-level", type=int, help="L_max (paper: 3)")
+    parser.add_argument("--samples", type=int, help="footprint samples per IDBFS depth (paper: 20)")
+    parser.add_argument("--directions", type=int, help="push directions (paper: 24)")
+    parser.add_argument("--time-limit", type=float, help="seconds per trial")
+    parser.add_argument("--rrt-time-limit", type=float,
+                        help="seconds per RRT-Connect baseline trial instead of --time-limit")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _run_options(args: argparse.Namespace, source: str, base: Any) -> tuple[list[str], list[float], int, Any]:
+    """Planners, clutter levels, trials and search settings of a run: ``base`` (a preset) and the options."""
+    import dataclasses
+
+    planners = [p.strip() for p in args.planners.split(",")] if args.planners else list(base.planners)
+    clutter = list(base.clutter)
+    if args.clutter:
+        try:
+            clutter = [float(c) for c in args.clutter.split(",")]
+        except ValueError:
+            raise UsageError(source, "--clutter", "must be comma-separated levels such as 18,37 or "
+                             f"0.18,0.37, got {args.clutter!r}") from None
+    n_trials = args.trials if args.trials is not None else base.n_trials
+    changes = {k: v for k, v in (("max_level", args.max_level), ("samples", args.samples),
+                                 ("directions", args.directions), ("time_limit", args.time_limit))
+               if v is not None}
+    settings = dataclasses.replace(base.settings, **changes)
+    try:
+        settings.check(source)
+    except NamoError as exc:
+        raise UsageError(source, "--" + exc.field.replace("_", "-"), exc.problem) from None
+    if args.jobs < 1:
+        raise UsageError(source, "--jobs", f"must be ≥ 1, got {args.jobs}")
+    limit = args.rrt_time_limit
+    if limit is not None and not (math.isfinite(limit) and limit > 0):
+        raise UsageError(source, "--rrt-time-limit", f"must be a positive number of seconds, got {limit!r}")
+    return planners, clutter, n_trials, settings
+
+
+@contextlib.contextmanager
+def _run_errors(source: str, out: str) -> Iterator[None]:
+    """An experiment's refusal of an option, as a usage error naming the option."""
+    from .experiments import ExperimentError
+
+    options = {"planners": "--planners", "clutter": "--clutter", "n_trials": "--trials",
+               "ablations": "--ablations", "out_dir": "-o", "jobs": "--jobs"}
+    try:
+        yield
+    except ExperimentError as exc:
+        if exc.field not in options:
+            raise
+        raise UsageError(out if exc.field == "out_dir" else source, options[exc.field], exc.problem) from None
 
 
 def cmd_table(args: argparse.Namespace) -> int:
@@ -267,9 +464,10 @@ def cmd_table(args: argparse.Namespace) -> int:
     Parameters
     ----------
     args
-        The parsed options: ``trials``, ``clutter``, ``planners``, ``layout``,
-        ``ablations``, ``jobs``, ``quick``, the search settings, ``no_progress`` and
-        ``output`` (the folder).
+        The parsed options: ``trials``, ``clutter``, ``planners``, ``ablations``, ``jobs``,
+        ``quick``, the search settings, ``rrt_time_limit``, ``no_progress``, ``output`` (the
+        folder) and every reading switch (:data:`ALL_SWITCHES`): the run's reading is
+        :data:`~namo_edu.readings.DEFAULT` with the switches given.
 
     Returns
     -------
@@ -281,41 +479,83 @@ def cmd_table(args: argparse.Namespace) -> int:
     NamoError
         For a bad option or an output folder that cannot be used.
     """
-    import dataclasses
-
     from . import experiments as ex
 
+    source = "namo-edu table"
     base = ex.preset("quick" if args.quick else "paper")
-    planners = args.planners.split(",") if args.planners else list(base.planners)
-    clutter = [float(c) for c in args.clutter.split(",")] if args.clutter else list(base.clutter)
-    n_trials = args.trials if args.trials is not None else base.n_trials
+    planners, clutter, n_trials, settings = _run_options(args, source, base)
     ablations = ["none", *args.ablations.split(",")] if args.ablations else list(base.ablations)
-    settings = base.settings
-    changes = {k: v for k, v in (("max_level", args.max_level), ("samples", args.samples),
-                                 ("directions", args.directions), ("time_limit", args.time_limit))
-               if v is not None}
-    settings = dataclasses.replace(settings, **changes)
-    try:
-        settings.check("namo-edu table")
-    except NamoError as exc:
-        raise UsageError("namo-edu table", "--" + exc.field.replace("_", "-"), exc.problem) from None
-    if args.jobs < 1:
-        raise UsageError("namo-edu table", "--jobs", f"must be ≥ 1, got {args.jobs}")
-    options = {"planners": "--planners", "clutter": "--clutter", "n_trials": "--trials",
-               "ablations": "--ablations", "out_dir": "-o"}
-    try:
-        trial_list = ex.trials(planners, clutter, n_trials, args.layout, ablations)
-        run = ex.run_table(trial_list, settings, args.output, jobs=args.jobs,
-                           progress=not args.no_progress)
-    except ex.ExperimentError as exc:
-        if exc.field not in options:
-            raise
-        source = args.output if exc.field == "out_dir" else "namo-edu table"
-        raise UsageError(source, options[exc.field], exc.problem) from None
-    written = ex.write_report(run.rows, args.output, settings)
+    reading = _named(reading_from_args(args, source=source))
+    with _run_errors(source, args.output):
+        trial_list = ex.trials(planners, clutter, n_trials, None, ablations, reading=reading)
+        run = ex.run_table(trial_list, settings, args.output, jobs=args.jobs, progress=not args.no_progress,
+                           rrt_time_limit=args.rrt_time_limit)
+    written = ex.write_report(run.rows, args.output, reading.search(settings))
     ok = sum(1 for r in run.rows if r["success"])
-    print(f"{len(run.rows)} trials ({run.ran} run now, {run.skipped} already done), {ok} successes; "
-          f"wrote {', '.join(str(p) for p in written.values())} and {args.output}/results.jsonl")
+    print(f"{len(run.rows)} trials ({run.ran} run now, {run.skipped} already done), {ok} successes, "
+          f"reading {reading.name}; wrote {', '.join(str(p) for p in written.values())} and "
+          f"{args.output}/results.jsonl")
+    return EXIT_OK
+
+
+def cmd_readings(args: argparse.Namespace) -> int:
+    """Table I under each reading of the paper's open points (design §1.1), resumable.
+
+    The readings are :func:`~namo_edu.readings.one_at_a_time` of a base reading — every
+    switch flipped alone — or those of them named by ``--readings``; the base is
+    :data:`~namo_edu.readings.DEFAULT` with the switches given. They run in one folder
+    (:func:`~namo_edu.experiments.run_readings`: a planner's trial is shared by the
+    readings that agree on the switches that can change it), then
+    :func:`~namo_edu.reports.write_readings_report` writes ``readings.md`` and
+    ``readings.png`` there.
+
+    Parameters
+    ----------
+    args
+        The parsed options: ``output`` (the folder), ``readings`` (comma-separated names),
+        ``trials`` (default 10), ``clutter``, ``planners``, ``jobs``, the search settings,
+        ``rrt_time_limit``, ``no_progress`` and every reading switch (:data:`ALL_SWITCHES`).
+
+    Returns
+    -------
+    int
+        :data:`EXIT_OK` once every trial has a row and the report is written.
+
+    Raises
+    ------
+    NamoError
+        For a bad option, an unknown reading or an output folder that cannot be used.
+    """
+    from . import experiments as ex
+    from . import reports
+    from .readings import one_at_a_time
+
+    source = "namo-edu readings"
+    planners, clutter, n_trials, settings = _run_options(args, source, ex.preset("paper"))
+    chosen = one_at_a_time(reading_from_args(args, source=source))
+    if args.readings is not None:
+        known = {r.name: r for r in chosen}
+        names = [n.strip() for n in args.readings.split(",") if n.strip()]
+        for n in names:
+            if n not in known:
+                raise UsageError(source, "--readings", f"unknown reading {n!r} (known: {', '.join(known)})")
+        if not names or len(set(names)) != len(names):
+            raise UsageError(source, "--readings", "must name readings, each once, e.g. default,contact=stop")
+        chosen = [known[n] for n in names]
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise UsageError(args.output, "-o", "is a file, not a folder")
+    before = {ex.row_key(r) for r in ex.load_rows(out)} if out.is_dir() else set()
+    with _run_errors(source, args.output):
+        results = ex.run_readings(chosen, out, n_trials=n_trials, clutter_levels=clutter, planners=planners,
+                                  settings=settings, jobs=args.jobs, progress=not args.no_progress,
+                                  rrt_time_limit=args.rrt_time_limit)
+    md = reports.write_readings_report(results, chosen, out)
+    trials = {ex.row_key(r) for rows in results.values() for r in rows}
+    ran = len(trials - before)
+    closest = reports.closest_reading(results, chosen)
+    print(f"{len(trials)} trials for {len(chosen)} readings ({ran} run now, {len(trials) - ran} already "
+          f"done); closest to the paper: {closest}; wrote {md} and {out / reports.READINGS_PNG}")
     return EXIT_OK
 
 
@@ -652,6 +892,8 @@ def build_parser() -> argparse.ArgumentParser:
     >>> args.planner, args.seed, args.max_level, args.func.__name__
     ('straight', 0, 3, 'cmd_plan')
     """
+    from .readings import DEFAULT
+
     p = _Parser(prog="namo-edu", description="Joint path and push planning among movable obstacles.")
     p.add_argument("--version", action="version", version=f"namo-edu {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -659,12 +901,10 @@ def build_parser() -> argparse.ArgumentParser:
     sc = sub.add_parser("scenario", help="write a paper room (or a teaching scene) as a scenario file")
     sc.add_argument("--clutter", type=float, default=0.37, help="object area / room area (0.37 or 37)")
     sc.add_argument("--seed", type=int, default=0)
-    sc.add_argument("--layout", choices=("grid", "scatter", "jittered"), default="grid",
-                    help="reading 'layout' (design §1.1)")
+    add_reading_options(sc, ("layout", "start_goal"))
+    sc.set_defaults(layout=DEFAULT.layout, start_goal=DEFAULT.start_goal)  # a file records no reading
     sc.add_argument("--jitter", help="amplitude A (x and y) or x,y, fractions of the cell slack "
                     "(default: grid 0.5,0; jittered 0.5)")
-    sc.add_argument("--start-goal", choices=("free", "room"), default="free",
-                    help="free: the body overlaps no object where possible; room: it fits in the room")
     sc.add_argument("--rotation", type=float, default=0.0, help="max random rotation (rad)")
     sc.add_argument("--scene", choices=("fig3", "fig4"), help="a teaching scene instead")
     sc.add_argument("-o", "--output", required=True)
@@ -674,9 +914,7 @@ def build_parser() -> argparse.ArgumentParser:
     pu.add_argument("scenario")
     pu.add_argument("--object", required=True)
     pu.add_argument("--angle", type=float, required=True, help="push direction φ (rad)")
-    pu.add_argument("--contact", choices=("chain", "stop"), default="chain",
-                    help="stop: the push also ends when the object touches another (design §1.1)")
-    pu.add_argument("--push-cap", help="push distance cap in cm, or none (default 10)")
+    add_reading_options(pu, ("contact", "push_cap"))
     pu.add_argument("--distance", type=float, help="push distance cap (cm); same as --push-cap CM")
     pu.add_argument("-o", "--output", required=True)
     pu.set_defaults(func=cmd_push)
@@ -693,28 +931,30 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--directions", type=int, default=24, help="push directions (default 24)")
     pl.add_argument("--pushes-per-object", type=int, help="k (default: objects on the path)")
     pl.add_argument("--max-pushes", type=int, default=500_000, help="budget of simulated pushes")
-    pl.add_argument("--push-distance", type=float, default=10.0, help="cap of one push (cm)")
+    pl.add_argument("--push-distance", type=float, help="cap of one push (cm); same as --push-cap CM")
     pl.add_argument("--rrt-iterations", type=int, default=1500, help="RRT-Connect iterations per attempt")
     pl.add_argument("--rrt-attempt-time", type=float, default=30.0,
                     help="seconds per shrink attempt (a safety net; attempts end by iterations)")
     pl.add_argument("--no-shrink", action="store_true", help="mincol without the shrinking loop")
+    add_reading_options(pl, PLAN_SWITCHES)
     pl.set_defaults(func=cmd_plan)
 
     ta = sub.add_parser("table", help="reproduce the paper's Table I (resumable)")
-    ta.add_argument("--trials", type=int, help="trials per clutter level (paper: 10)")
-    ta.add_argument("--clutter", help="comma-separated levels, e.g. 18,37,43,49,56")
-    ta.add_argument("--planners", help="comma-separated: rrt,straight,mincol")
-    ta.add_argument("--layout", choices=("grid", "scatter"), default="grid")
+    _add_run_options(ta, "paper: 10")
     ta.add_argument("--ablations", help="also run: no-level2,no-shrink,no-idbfs")
-    ta.add_argument("--jobs", type=int, default=1, help="worker processes")
     ta.add_argument("--quick", action="store_true", help="2 trials at 18 and 37 %% with small settings")
-    ta.add_argument("--max-level", type=int, help="L_max (paper: 3)")
-    ta.add_argument("--samples", type=int, help="footprint samples per IDBFS depth (paper: 20)")
-    ta.add_argument("--directions", type=int, help="push directions (paper: 24)")
-    ta.add_argument("--time-limit", type=float, help="seconds per trial")
-    ta.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_reading_options(ta, ALL_SWITCHES)
     ta.add_argument("-o", "--output", default="results", help="output folder (default results/)")
     ta.set_defaults(func=cmd_table)
+
+    rd = sub.add_parser("readings", help="Table I under each reading of the paper's open points "
+                        "(design §1.1), resumable")
+    rd.add_argument("-o", "--output", required=True, help="output folder")
+    rd.add_argument("--readings", help="comma-separated names of the readings to run (default: the base "
+                    "and every switch flipped alone: default,contact=stop,…)")
+    _add_run_options(rd, "default 10")
+    add_reading_options(rd, ALL_SWITCHES)
+    rd.set_defaults(func=cmd_readings)
 
     va = sub.add_parser("validate", help="re-check a plan file independently")
     va.add_argument("scenario")

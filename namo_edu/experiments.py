@@ -52,7 +52,7 @@ from typing import IO, TYPE_CHECKING, Any, NamedTuple
 from .model import NamoError, Pose, Scenario, WorldState, atomic_path, polygon_centroid, write_json_atomic
 from .planners import PLANNERS, plan, plan_to_dict
 from .push_search import SearchSettings
-from .readings import DEFAULT, Reading
+from .readings import DEFAULT, Reading, reading_text
 from .scenarios import PAPER_CLUTTER
 from .validate import check_plan_document, validate_plan
 
@@ -1123,29 +1123,6 @@ def _settings_line(settings: SearchSettings | None) -> str:
             f"{s.time_limit:g} s and ≤ {s.max_pushes} simulated pushes per plan, RRT-Connect: "
             f"{s.rrt_iterations} iterations per attempt, step {s.rrt_step:g} cm, edge resolution "
             f"{s.rrt_resolution:g} cm, {s.shortcut} shortcut tries, shrinking {'on' if s.shrink else 'off'}")
-
-
-def reading_text(switches: Mapping[str, Any]) -> str:
-    """Switches of design §1.1 as one line, ``contact=stop, push_cap=none`` (``—`` for none).
-
-    Parameters
-    ----------
-    switches
-        Switch → value, e.g. :meth:`Reading.changes` or a row's ``reading``.
-
-    Returns
-    -------
-    str
-
-    Examples
-    --------
-    >>> reading_text({"contact": "stop", "push_cap": None}), reading_text({})
-    ('contact=stop, push_cap=none', '—')
-    """
-    def value(v: Any) -> str:
-        return "none" if v is None else f"{v:g}" if isinstance(v, float) else str(v)
-
-    return ", ".join(f"{k}={value(v)}" for k, v in switches.items()) or "—"
 
 
 def _rows_reading(rows: Sequence[Mapping[str, Any]]) -> str:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -167,6 +168,29 @@ class Reading:
         """
         base = Reading().as_dict()
         return {k: v for k, v in self.as_dict().items() if base.get(k) != v}
+
+
+def reading_text(switches: Mapping[str, Any]) -> str:
+    """Switches of design §1.1 as one line, ``contact=stop, push_cap=none`` (``—`` for none).
+
+    Parameters
+    ----------
+    switches
+        Switch → value, e.g. :meth:`Reading.changes` or a row's ``reading``.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> reading_text({"contact": "stop", "push_cap": None}), reading_text({})
+    ('contact=stop, push_cap=none', '—')
+    """
+    def value(v: Any) -> str:
+        return "none" if v is None else f"{v:g}" if isinstance(v, float) else str(v)
+
+    return ", ".join(f"{k}={value(v)}" for k, v in switches.items()) or "—"
 
 
 #: The package's default reading (design §1.1): the one the declared distance to the

@@ -44,12 +44,11 @@ from .experiments import (
     _prepare_folder,
     _seed_range,
     paper_cell,
-    reading_text,
     summarise,
 )
 from .model import atomic_path
 from .planners import PLANNERS
-from .readings import Reading
+from .readings import Reading, reading_text
 from .scenarios import PAPER_CLUTTER
 
 if TYPE_CHECKING:
@@ -296,8 +295,8 @@ def write_readings_report(
     lines += [
         "", f"Closest to the paper: **{closest}** (ties: fewer changed switches, then the name).",
         "", "## Summary", "",
-        f"Successes of {n_text} trials at {level_text} % clutter (— : not run); planner time is the "
-        "sum of the trials' planning times.", "",
+        f"Successes of {n_text} trial{'' if n_text == '1' else 's'} at {level_text} % clutter (— : not run); "
+        "planner time is the sum of the trials' planning times.", "",
         "| reading | switches | distance | paper's ordering | "
         + " | ".join(PAPER_NAMES[p] for p in planners) + " | planner time (s) |",
         "|---|---|---:|---|" + "---|" * len(planners) + "---:|",
