@@ -136,7 +136,8 @@ def test_path_length_and_displacement_by_hand() -> None:
 def make_row(planner: str, clutter: float, trial: int, success: bool, time_s: float, pushes: int,
              ablation: str = "none") -> dict[str, Any]:
     return {"planner": planner, "ablation": ablation, "clutter": clutter, "trial": trial, "layout": "grid",
-            "seed": trial, "scenario": f"paper_room-grid-c{round(clutter * 100)}-s{trial}",
+            "seed": trial, "reading": {"layout": "grid"},
+            "scenario": f"paper_room-grid-c{round(clutter * 100)}-s{trial}",
             "success": success, "validated": True if success else None,
             "reason": "ok" if success else "no plan", "time_s": time_s, "pushes": pushes,
             "pushes_simulated": 10 * pushes, "nodes": 10 * pushes, "shrink_steps": 0,
