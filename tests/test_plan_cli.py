@@ -32,9 +32,10 @@ from namo_edu.validate import check_plan_document, validate_plan
 
 ENV = {**os.environ, "MPLBACKEND": "Agg"}
 
-#: design §4.2, exactly (``corridor``: a straight-line plan).
+#: design §4.2, exactly (``corridor``: a straight-line plan), and the reading it was made
+#: under (design §1.1).
 PLAN_KEYS = {"format", "scenario", "planner", "seed", "success", "pushes", "robot_path",
-             "corridor", "final_obstacles", "stats"}
+             "corridor", "final_obstacles", "stats", "reading"}
 PUSH_KEYS = {"object", "angle", "distance", "level"}
 CORRIDOR_KEYS = {"center", "angle", "length", "width"}
 STATS_KEYS = {"time_s", "pushes_simulated", "nodes", "shrink_steps"}  # at least these
