@@ -18,7 +18,10 @@ The modules, bottom layer first (design §3); units are cm, rad and s throughout
 * :mod:`namo_edu.planners` — the ``rrt``, ``straight`` and ``mincol`` planners and
   their plan files; :mod:`namo_edu.validate` re-checks a plan independently;
 * :mod:`namo_edu.trace` — the search trace every planner records;
-* :mod:`namo_edu.experiments` — Table I (Sec. V); :mod:`namo_edu.viz` — drawing;
+* :mod:`namo_edu.readings` — the readings of the paper's open points, as named switches
+  (design §1.1);
+* :mod:`namo_edu.experiments` — Table I (Sec. V); :mod:`namo_edu.reports` — Table I under
+  each reading beside the paper's; :mod:`namo_edu.viz` — drawing;
   :mod:`namo_edu.cli` — the ``namo-edu`` command.
 
 Examples
