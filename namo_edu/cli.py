@@ -501,8 +501,9 @@ def cmd_table(args: argparse.Namespace) -> int:
 def cmd_readings(args: argparse.Namespace) -> int:
     """Table I under each reading of the paper's open points (design §1.1), resumable.
 
-    The readings are :func:`~namo_edu.readings.one_at_a_time` of a base reading — every
-    switch flipped alone — or those of them named by ``--readings``; the base is
+    The readings are :func:`~namo_edu.readings.declared` of a base reading — every switch
+    flipped alone, then a few combinations — or those of them named by ``--readings``; the
+    base is
     :data:`~namo_edu.readings.DEFAULT` with the switches given. They run in one folder
     (:func:`~namo_edu.experiments.run_readings`: a planner's trial is shared by the
     readings that agree on the switches that can change it), then
@@ -528,11 +529,11 @@ def cmd_readings(args: argparse.Namespace) -> int:
     """
     from . import experiments as ex
     from . import reports
-    from .readings import one_at_a_time
+    from .readings import declared
 
     source = "namo-edu readings"
     planners, clutter, n_trials, settings = _run_options(args, source, ex.preset("paper"))
-    chosen = one_at_a_time(reading_from_args(args, source=source))
+    chosen = declared(reading_from_args(args, source=source))
     if args.readings is not None:
         known = {r.name: r for r in chosen}
         names = [n.strip() for n in args.readings.split(",") if n.strip()]

@@ -231,3 +231,49 @@ def one_at_a_time(base: Reading = DEFAULT) -> list[Reading]:
     cap = "none" if base.push_cap is not None else "10"
     out.append(dataclasses.replace(base, name=f"push_cap={cap}", push_cap=None if base.push_cap else 10.0))
     return out
+
+
+def combinations(base: Reading = DEFAULT) -> list[Reading]:
+    """Readings that change several switches together, chosen from the one-at-a-time runs.
+
+    Alone, no switch stops the straight-line planner in the grid rooms: its 1.5 cm path
+    always finds a free band between two rows. These combine what does change the two push
+    planners' results — rooms whose bands are closed (``scatter``, ``jittered(1)``), a
+    corridor the robot must fit (``body``), pushes that stop at the first contact
+    (``stop``), and the minimal collision planner drawing its own start and goal as the
+    straight-line planner does (``sampled``).
+
+    Parameters
+    ----------
+    base
+        The reading the combinations change.
+
+    Returns
+    -------
+    list of Reading
+    """
+    def both(name: str, **change: Any) -> Reading:
+        return dataclasses.replace(base, name=name, **change)
+
+    return [
+        both("scatter+body", layout="scatter", corridor="body"),
+        both("scatter+stop", layout="scatter", contact="stop"),
+        both("scatter+body+sampled", layout="scatter", corridor="body", endpoints="sampled"),
+        both("jittered(1)+body", layout="jittered", jitter=1.0, corridor="body"),
+        both("scatter+body+stop", layout="scatter", corridor="body", contact="stop"),
+    ]
+
+
+def declared(base: Reading = DEFAULT) -> list[Reading]:
+    """The readings ``namo-edu readings`` measures: :func:`one_at_a_time`, then :func:`combinations`.
+
+    Parameters
+    ----------
+    base
+        The base reading.
+
+    Returns
+    -------
+    list of Reading
+    """
+    return one_at_a_time(base) + combinations(base)
