@@ -259,8 +259,6 @@ def combinations(base: Reading = DEFAULT) -> list[Reading]:
         both("scatter+body", layout="scatter", corridor="body"),
         both("scatter+stop", layout="scatter", contact="stop"),
         both("scatter+body+sampled", layout="scatter", corridor="body", endpoints="sampled"),
-        both("jittered(1)+body", layout="jittered", jitter=1.0, corridor="body"),
-        both("scatter+body+stop", layout="scatter", corridor="body", contact="stop"),
     ]
 
 
