@@ -43,6 +43,7 @@ from .experiments import (
     _pct,
     _prepare_folder,
     _seed_range,
+    load_rows,
     paper_cell,
     summarise,
 )
@@ -274,7 +275,6 @@ def write_readings_report(
     n_text = str(ns[0]) if len(ns) == 1 else f"{ns[0]}–{ns[-1]}"
     covered = max(_distance(results[n], "write_readings_report")[1] for n in names)
     closest = closest_reading(results, readings)
-    level_text = " · ".join(f"{_pct(c)}" for c in levels)
     lines = [
         "# Table I under each reading of the paper's open points",
         "",
@@ -294,7 +294,44 @@ def write_readings_report(
                   "only, and the ordering needs straight-line at 43 % and minimal collision at 43 and 49 %."]
     lines += [
         "", f"Closest to the paper: **{closest}** (ties: fewer changed switches, then the name).",
-        "", "## Summary", "",
+        "", "## Summary", "", summary_table(results, readings),
+    ]
+    for r in readings:
+        lines += ["", *_reading_section(r, results[r.name], levels, planners)]
+    path = out / READINGS_MD
+    with atomic_path(path) as tmp:
+        tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    plot_readings(results, readings, out)
+    return path
+
+
+def summary_table(results: Mapping[str, Sequence[Mapping[str, Any]]], readings: Sequence[Reading]) -> str:
+    """The summary of the readings report: one row per reading, then the paper's row.
+
+    Each row: the reading's switches, its distance and ordering (:data:`DISTANCE_RULE`,
+    :data:`ORDERING_RULE`), the successes per planner at each clutter level and the
+    planner time (the sum of its rows' ``time_s``).
+
+    Parameters
+    ----------
+    results
+        Reading name → its rows.
+    readings
+        The readings, in the table's order.
+
+    Returns
+    -------
+    str
+        Markdown: a sentence, then the table.
+    """
+    _check_results(results, readings, "summary_table")
+    names = [r.name for r in readings]
+    levels = _levels(results, names)
+    planners = _planners(results, names)
+    ns = sorted({s.trials for n in names for s in summarise(results[n])})
+    n_text = str(ns[0]) if len(ns) == 1 else f"{ns[0]}–{ns[-1]}"
+    level_text = " · ".join(f"{_pct(c)}" for c in levels)
+    lines = [
         f"Successes of {n_text} trial{'' if n_text == '1' else 's'} at {level_text} % clutter (— : not run); "
         "planner time is the sum of the trials' planning times.", "",
         "| reading | switches | distance | paper's ordering | "
@@ -306,20 +343,95 @@ def write_readings_report(
         ordering = _ordering_or_none(rows)
         cells = _cells(rows)
         lines.append(
-            f"| {r.name} | {reading_text(r.changes())} | {_num(_distance(rows, 'write_readings_report')[0])} "
+            f"| {r.name} | {reading_text(r.changes())} | {_num(_distance(rows, 'summary_table')[0])} "
             f"| {'—' if ordering is None else 'yes' if ordering else 'no'} | "
             + " | ".join(_compact(cells, p, levels) for p in planners)
             + f" | {sum(float(row['time_s']) for row in rows):.1f} |")
     lines.append("| paper | — | 0 | yes | " + " | ".join(
         "·".join(str(k) if k is not None else "—" for k in (paper_cell(p, "none", c) for c in levels))
         for p in planners) + " | — |")
+    return "\n".join(lines)
+
+
+def saved_results(
+    folder: str | os.PathLike[str], readings: Sequence[Reading], n_trials: int = PAPER_TRIALS,
+) -> dict[str, list[dict[str, Any]]]:
+    """The rows a readings run saved, by reading: what :func:`~namo_edu.experiments.run_readings` returned.
+
+    Parameters
+    ----------
+    folder
+        The run's folder (its ``results.jsonl``).
+    readings
+        The readings to look up.
+    n_trials
+        Trials per clutter level, at the paper's five levels, for the three planners.
+
+    Returns
+    -------
+    dict
+        Reading name → its rows, in trial order.
+
+    Raises
+    ------
+    ExperimentError
+        If a trial of a reading has no row in the folder.
+    """
+    from .experiments import row_key, trials
+
+    saved = {row_key(r): r for r in load_rows(folder)}
+    out: dict[str, list[dict[str, Any]]] = {}
     for r in readings:
-        lines += ["", *_reading_section(r, results[r.name], levels, planners)]
-    path = out / READINGS_MD
-    with atomic_path(path) as tmp:
-        tmp.write_text("\n".join(lines) + "\n", encoding="utf-8")
-    plot_readings(results, readings, out)
-    return path
+        ts = trials(PLANNERS, PAPER_CLUTTER, n_trials, reading=r)
+        missing = sum(t.key not in saved for t in ts)
+        if missing:
+            raise ExperimentError(str(folder), "results",
+                                  f"{missing} trials of reading {r.name!r} have no row")
+        out[r.name] = [saved[t.key] for t in ts]
+    return out
+
+
+def findings(results: Mapping[str, Sequence[Mapping[str, Any]]], readings: Sequence[Reading]) -> list[str]:
+    """What the readings' tables show, as sentences computed from the rows.
+
+    Parameters
+    ----------
+    results
+        Reading name → its rows, at the paper's five clutter levels.
+    readings
+        The readings.
+
+    Returns
+    -------
+    list of str
+        Which readings give the paper's ordering, the closest reading and its distance, the
+        range of each push planner's successes at 43 %, and the plans the validator
+        rejected.
+    """
+    _check_results(results, readings, "findings")
+    names = [r.name for r in readings]
+    holds = [n for n in names if _ordering_or_none(results[n])]
+    closest = closest_reading(results, readings)
+    dist = _distance(results[closest], "findings")[0]
+    out = [("No reading gives the paper's ordering (" + ORDERING_RULE + ")." if not holds else
+            f"The paper's ordering ({ORDERING_RULE}) holds under {', '.join(holds)}."),
+           f"Closest to the paper's Table I: {closest}, at a distance of {_num(dist)} (the paper's own "
+           "table is at 0)."]
+    for p in ("straight", "mincol"):
+        at = {n: _cells(results[n]).get((p, 0.43)) for n in names}
+        have = {n: c for n, c in at.items() if c is not None}
+        if not have:
+            continue
+        lo = min(have, key=lambda n: (have[n].rate, n))
+        hi = max(have, key=lambda n: (have[n].rate, n))
+        low, high = (_num(10 * Fraction(have[n].successes, have[n].trials)) for n in (lo, hi))
+        out.append(f"The {PAPER_NAMES[p]} planner at 43 %: from {low}/10 ({lo}) to {high}/10 ({hi}); "
+                   f"the paper's {paper_cell(p, 'none', 0.43)}/10.")
+    rejected = {n: sum(1 for row in results[n] if row["validated"] is False) for n in names}
+    if any(rejected.values()):
+        out.append("Plans the validator rejected against the continuous motion: " + ", ".join(
+            f"{k} under {n}" for n, k in rejected.items() if k) + ".")
+    return out
 
 
 def _reading_section(reading: Reading, rows: Sequence[Mapping[str, Any]], levels: Sequence[float],

@@ -117,6 +117,23 @@ def test_the_closest_reading_breaks_ties_by_fewer_changes_then_name() -> None:
         reports.closest_reading(results, readings, allowed=set())
 
 
+def test_the_findings_are_what_the_rows_say() -> None:
+    readings = [Reading("default"), Reading("b-stop", contact="stop")]
+    results = {"default": rows_of({**PAPER, "straight": (10, 10, 10, 10, 10)}, rejected=0),
+               "b-stop": rows_of({**PAPER, "straight": (10, 4, 1, 0, 0), "mincol": (10, 10, 7, 4, 0)},
+                                 rejected=2)}
+    assert reports.findings(results, readings) == [
+        "No reading gives the paper's ordering (straight-line ≤ 2/10 at 43 % while minimal collision "
+        "≥ 5/10 at 43 % and at 49 % (ours scaled to 10 trials)).",
+        "Closest to the paper's Table I: b-stop, at a distance of 2 (the paper's own table is at 0).",
+        "The straight-line planner at 43 %: from 1/10 (b-stop) to 10/10 (default); the paper's 0/10.",
+        "The minimal collision planner at 43 %: from 7/10 (b-stop) to 7/10 (default); the paper's 7/10.",
+        "Plans the validator rejected against the continuous motion: 22 under b-stop.",  # 2 per cell with room
+    ]
+    table = reports.summary_table(results, readings)
+    assert "| b-stop | contact=stop | 2 | no | 10·0·0·0·0 | 10·4·1·0·0 | 10·10·7·4·0 | 37.5 |" in table
+
+
 def test_the_report_states_the_distance_and_the_ordering_before_any_table(tmp_path: Path) -> None:
     readings = [Reading("default"), Reading("footprint=waypoints", footprint="waypoints")]
     results = {"default": rows_of(PAPER),
