@@ -128,7 +128,7 @@ def test_the_findings_are_what_the_rows_say() -> None:
         "Closest to the paper's Table I: b-stop, at a distance of 2 (the paper's own table is at 0).",
         "The straight-line planner at 43 %: from 1/10 (b-stop) to 10/10 (default); the paper's 0/10.",
         "The minimal collision planner at 43 %: from 7/10 (b-stop) to 7/10 (default); the paper's 7/10.",
-        "Plans the validator rejected against the continuous motion: 22 under b-stop.",  # 2 per cell with room
+        "Plans the validator rejected against the continuous motion: 22 under b-stop.",  # 2 a cell
     ]
     table = reports.summary_table(results, readings)
     assert "| b-stop | contact=stop | 2 | no | 10·0·0·0·0 | 10·4·1·0·0 | 10·10·7·4·0 | 37.5 |" in table
