@@ -391,6 +391,66 @@ def saved_results(
     return out
 
 
+#: The measured rows of the declared readings that ship with the package (docs/readings.md).
+MEASURED = Path(__file__).resolve().parent / "data" / "readings.jsonl.gz"
+
+
+def measured_results(path: str | os.PathLike[str] = MEASURED) -> dict[str, list[dict[str, Any]]]:
+    """The Table I rows measured for the declared readings, as shipped with the package.
+
+    ``docs/make_readings.py`` writes the file from the readings run (10 trials per level
+    for every reading of :func:`~namo_edu.readings.declared`), so a notebook can read the
+    measurements without rerunning them.
+
+    Parameters
+    ----------
+    path
+        The gzipped JSON-lines file: one ``{"reading": name, "row": row}`` per line.
+
+    Returns
+    -------
+    dict
+        Reading name → its rows, in the declared order.
+    """
+    import gzip
+    import json
+
+    out: dict[str, list[dict[str, Any]]] = {}
+    with gzip.open(path, "rt", encoding="utf-8") as f:
+        for line in f:
+            item = json.loads(line)
+            out.setdefault(item["reading"], []).append(item["row"])
+    return out
+
+
+def write_measured(
+    results: Mapping[str, Sequence[Mapping[str, Any]]], path: str | os.PathLike[str] = MEASURED,
+) -> Path:
+    """Write the file :func:`measured_results` reads (gzipped, reproducible bytes).
+
+    Parameters
+    ----------
+    results
+        Reading name → its rows.
+    path
+        Where to write it.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    import gzip
+    import json
+
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    text = "".join(json.dumps({"reading": n, "row": dict(r)}, sort_keys=True) + "\n"
+                   for n, rows in results.items() for r in rows)
+    with atomic_path(out) as tmp, open(tmp, "wb") as raw, gzip.GzipFile(fileobj=raw, mode="wb", mtime=0) as f:
+        f.write(text.encode("utf-8"))
+    return out
+
+
 def findings(results: Mapping[str, Sequence[Mapping[str, Any]]], readings: Sequence[Reading]) -> list[str]:
     """What the readings' tables show, as sentences computed from the rows.
 
