@@ -2,13 +2,16 @@
 
 The paper used OMPL; namo_edu writes RRT-Connect itself. Both plan the same SE(2) queries
 — paper rooms, the body scaled so that its start and goal are free — with the same range
-(1 cm), the same edge-checking resolution and the same time budget. OMPL's validity
-checker is the shapely check a user would write (prepared room and obstacle union). The
-figures are medians over the queries, measured in the same run:
+(1 cm), the same edge-checking resolution and the same time budget. Ours runs as the
+planners run it: the clearance-field check, whole stretches at once. OMPL runs twice: with
+the shapely check a user would write (prepared room and obstacle union), and with our
+fastest single-pose check (:meth:`CollisionChecker.collides` on one pose, clearance field
+first), so the race is the planners' and not the checkers'. The figures are medians over
+the queries, measured in the same run:
 
-* time to the first solution, ours / OMPL's (target ≤ 0.5);
+* time to the first solution, ours / OMPL's, on the queries both solve (target ≤ 0.15);
 * successes within the budget, ours vs OMPL's (target ≥);
-* collision checks per second for both.
+* collision checks per second for all three.
 
 Needs the optional extra: ``pip install -e '.[bench]'`` (OMPL 2.0.1).
 Run: ``python benchmarks/bench_rrt.py [--seeds 10] [--budget 5]``.
@@ -32,19 +35,24 @@ from namo_edu.rrt import plan_path
 SETTINGS = [(0.18, 0.8), (0.37, 0.5), (0.43, 0.4), (0.49, 0.3)]  # (clutter, side scale)
 STEP = 1.0
 RESOLUTION = 0.1
+FIELD_STEP = 0.05
 
 
 def ours(scene: scenarios.Scenario, scale: float, seed: int, budget: float) -> tuple[bool, float, float]:
-    checker = CollisionChecker(scene, scene.initial_state())
+    checker = CollisionChecker(scene, scene.initial_state(), field_step=FIELD_STEP)
     r = scene.robot
+    length, width = r.length * scale, r.width * scale  # the field is built on the first check
     res = plan_path(scene.start, scene.goal,
-                    collision_fn=lambda q: checker.collides(q, r.length * scale, r.width * scale),
+                    collision_fn=lambda q: checker.collides(q, length, width),
+                    edge_fn=lambda q, group: checker.first_hit(q, length, width, group),
                     bounds=scene.room, rng=np.random.default_rng(seed), weight=r.length / 2,
                     step=STEP, resolution=RESOLUTION, max_iterations=10**9, time_limit=budget)
     return res.success, res.time_s, res.collision_checks / max(res.time_s, 1e-9)
 
 
-def ompl(scene: scenarios.Scenario, scale: float, seed: int, budget: float) -> tuple[bool, float, float]:
+def ompl(
+    scene: scenarios.Scenario, scale: float, seed: int, budget: float, checker: str = "shapely",
+) -> tuple[bool, float, float]:
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
@@ -67,12 +75,21 @@ def ompl(scene: scenarios.Scenario, scale: float, seed: int, budget: float) -> t
     length, width = scene.robot.length * scale, scene.robot.width * scale
     calls = [0]
 
-    def valid(state: object) -> bool:
+    ours_check = CollisionChecker(scene, scene.initial_state(), field_step=FIELD_STEP)
+
+    def valid_shapely(state: object) -> bool:
         calls[0] += 1
         body = shapely.Polygon(rectangle(Pose(state.getX(), state.getY(), state.getYaw()),  # type: ignore[attr-defined]
                                          max(length, 1e-9), max(width, 1e-9)))
         return bool(room.contains(body) and not (obstacles.intersects(body)
                                                  and obstacles.intersection(body).area > 1e-9))
+
+    def valid_ours(state: object) -> bool:
+        calls[0] += 1
+        q = np.array([[state.getX(), state.getY(), state.getYaw()]])  # type: ignore[attr-defined]
+        return not bool(ours_check.collides(q, length, width)[0])
+
+    valid = valid_shapely if checker == "shapely" else valid_ours
 
     setup.setStateValidityChecker(valid)
     start, goal = space.allocState(), space.allocState()
@@ -105,23 +122,23 @@ def main() -> None:
             ends = np.array([scene.start.as_list(), scene.goal.as_list()])
             if ch.collides(ends, scene.robot.length * scale, scene.robot.width * scale).any():
                 continue  # not a query: the start or goal collides at this scale
-            a, b = ours(scene, scale, seed, args.budget), ompl(scene, scale, seed, args.budget)
-            rows.append((clutter, a, b))
-            print(f"  {clutter:.0%} seed {seed}: ours {a[0]} {a[1]:.3f} s, OMPL {b[0]} {b[1]:.3f} s",
-                  flush=True)
-    t_ours = [a[1] if a[0] else args.budget for _, a, _ in rows]
-    t_ompl = [b[1] if b[0] else args.budget for _, _, b in rows]
-    ratios = [x / y for x, y in zip(t_ours, t_ompl, strict=True)]
+            a = ours(scene, scale, seed, args.budget)
+            b = ompl(scene, scale, seed, args.budget)
+            c = ompl(scene, scale, seed, args.budget, checker="ours")
+            rows.append((clutter, a, b, c))
+            print(f"  {clutter:.0%} seed {seed}: ours {a[0]} {a[1]:.3f} s, OMPL+shapely {b[0]} {b[1]:.3f} s, "
+                  f"OMPL+our check {c[0]} {c[1]:.3f} s", flush=True)
     print(f"queries: {len(rows)}")
-    print(f"median time to first solution: ours {statistics.median(t_ours):.3f} s, "
-          f"OMPL {statistics.median(t_ompl):.3f} s; median ratio ours/OMPL "
-          f"{statistics.median(ratios):.3f} (target <= 0.5)")
-    print(f"successes within {args.budget:g} s: ours {sum(a[0] for _, a, _ in rows)}, "
-          f"OMPL {sum(b[0] for _, _, b in rows)} (target: ours >= OMPL)")
-    print(f"collision checks per second: ours {statistics.median(a[2] for _, a, _ in rows):,.0f}, "
-          f"OMPL {statistics.median(b[2] for _, _, b in rows):,.0f}")
-    if not math.isfinite(statistics.median(ratios)):
-        raise SystemExit(1)
+    for k, name in ((2, "OMPL with a shapely check"), (3, "OMPL with our single-pose check")):
+        both = [(r[1][1], r[k][1]) for r in rows if r[1][0] and r[k][0]]
+        ratios = [x / y for x, y in both]
+        med = statistics.median(ratios) if ratios else math.nan
+        print(f"vs {name}: on the {len(both)} queries both solve, median time ratio ours/OMPL {med:.3f} "
+              f"(target <= 0.15); successes within {args.budget:g} s: ours {sum(r[1][0] for r in rows)}, "
+              f"OMPL {sum(r[k][0] for r in rows)} (target: ours >= OMPL)")
+    print("collision checks per second (median): "
+          + ", ".join(f"{n} {statistics.median(r[k][2] for r in rows):,.0f}"
+                      for k, n in ((1, "ours"), (2, "OMPL+shapely"), (3, "OMPL+our check"))))
 
 
 if __name__ == "__main__":
