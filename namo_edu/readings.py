@@ -209,7 +209,7 @@ def one_at_a_time(base: Reading = DEFAULT) -> list[Reading]:
     Returns
     -------
     list of Reading
-        Named ``default`` and ``switch=value`` (the jittered grid at amplitude 0.5 and 1).
+        Named ``default`` and ``switch=value`` (the jittered grid at amplitude 0.5).
 
     Examples
     --------
@@ -222,8 +222,7 @@ def one_at_a_time(base: Reading = DEFAULT) -> list[Reading]:
             if v == getattr(base, key):
                 continue
             if key == "layout" and v == "jittered":
-                out += [dataclasses.replace(base, name=f"layout=jittered({a:g})", layout=v, jitter=a)
-                        for a in (0.5, 1.0)]
+                out.append(dataclasses.replace(base, name="layout=jittered(0.5)", layout=v, jitter=0.5))
                 continue
             change: dict[str, Any] = {key: v}
             out.append(dataclasses.replace(base, name=f"{key}={v}", **change))
@@ -236,12 +235,10 @@ def one_at_a_time(base: Reading = DEFAULT) -> list[Reading]:
 def combinations(base: Reading = DEFAULT) -> list[Reading]:
     """Readings that change several switches together, chosen from the one-at-a-time runs.
 
-    Alone, no switch stops the straight-line planner in the grid rooms: its 1.5 cm path
-    always finds a free band between two rows. These combine what does change the two push
-    planners' results — rooms whose bands are closed (``scatter``, ``jittered(1)``), a
-    corridor the robot must fit (``body``), pushes that stop at the first contact
-    (``stop``), and the minimal collision planner drawing its own start and goal as the
-    straight-line planner does (``sampled``).
+    In the grid rooms the straight-line planner's 1.5 cm path finds a free band between two
+    rows whatever the other switches say. These combine the scattered room, whose bands are
+    closed, with a corridor the robot must fit (``body``) and with pushes that stop at the
+    first contact (``stop``).
 
     Parameters
     ----------
@@ -258,7 +255,6 @@ def combinations(base: Reading = DEFAULT) -> list[Reading]:
     return [
         both("scatter+body", layout="scatter", corridor="body"),
         both("scatter+stop", layout="scatter", contact="stop"),
-        both("scatter+body+sampled", layout="scatter", corridor="body", endpoints="sampled"),
     ]
 
 
