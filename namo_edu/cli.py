@@ -105,7 +105,9 @@ PLAN_SWITCHES = ("endpoints", "contact", "corridor", "start_goal", "push_cap", "
 ALL_SWITCHES = tuple(SWITCH_OPTIONS)
 
 
-def add_reading_options(parser: argparse.ArgumentParser, switches: Sequence[str] = ALL_SWITCHES) -> None:
+def add_reading_options(
+    parser: argparse.ArgumentParser, switches: Sequence[str] = ALL_SWITCHES, base: Reading | None = None,
+) -> None:
     """Add the options of the reading switches ``switches`` (design §1.1) to ``parser``.
 
     Every option defaults to None ("not given"): :func:`reading_from_args` then keeps the
@@ -117,12 +119,16 @@ def add_reading_options(parser: argparse.ArgumentParser, switches: Sequence[str]
         A sub-command's parser.
     switches
         Keys of :data:`SWITCH_OPTIONS`.
+    base
+        The reading whose values the help text names as defaults;
+        :data:`~namo_edu.readings.DEFAULT` if None.
     """
     from .readings import DEFAULT, SWITCHES
 
+    base = DEFAULT if base is None else base
     for key in switches:
         option, text = SWITCH_OPTIONS[key]
-        default = getattr(DEFAULT, key)
+        default = getattr(base, key)
         shown = "none" if default is None else f"{default:g}" if isinstance(default, float) else default
         if key in SWITCHES:
             parser.add_argument(option, choices=SWITCHES[key], help=f"{text} (default {shown})")
@@ -356,6 +362,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     """
     from .planners import PLANNERS, PlanError, plan, save_plan
     from .push_search import SearchOptionError, SearchSettings
+    from .readings import DEFAULT, for_plan_files
 
     scene = load_scenario(args.scenario)
     out = _check_output(args.output, (".json",))
@@ -364,7 +371,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.planner not in PLANNERS:
         raise PlanError(args.scenario, "--planner",
                         f"unknown planner {args.planner!r} (known: {', '.join(PLANNERS)})")
-    reading = reading_from_args(args, source=args.scenario, cap_alias="--push-distance")
+    reading = reading_from_args(args, for_plan_files(DEFAULT), source=args.scenario,
+                                cap_alias="--push-distance")
     settings = reading.search(SearchSettings(
         max_level=args.max_level, samples=args.samples, directions=args.directions,
         pushes_per_object=args.pushes_per_object, time_limit=args.time_limit,
@@ -529,11 +537,11 @@ def cmd_readings(args: argparse.Namespace) -> int:
     """
     from . import experiments as ex
     from . import reports
-    from .readings import declared
+    from .readings import ORIGINAL, declared
 
     source = "namo-edu readings"
     planners, clutter, n_trials, settings = _run_options(args, source, ex.preset("paper"))
-    chosen = declared(reading_from_args(args, source=source))
+    chosen = declared(reading_from_args(args, ORIGINAL, source=source))
     if args.readings is not None:
         known = {r.name: r for r in chosen}
         names = [n.strip() for n in args.readings.split(",") if n.strip()]
@@ -893,7 +901,7 @@ def build_parser() -> argparse.ArgumentParser:
     >>> args.planner, args.seed, args.max_level, args.func.__name__
     ('straight', 0, 3, 'cmd_plan')
     """
-    from .readings import DEFAULT
+    from .readings import DEFAULT, for_plan_files
 
     p = _Parser(prog="namo-edu", description="Joint path and push planning among movable obstacles.")
     p.add_argument("--version", action="version", version=f"namo-edu {__version__}")
@@ -937,7 +945,7 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--rrt-attempt-time", type=float, default=30.0,
                     help="seconds per shrink attempt (a safety net; attempts end by iterations)")
     pl.add_argument("--no-shrink", action="store_true", help="mincol without the shrinking loop")
-    add_reading_options(pl, PLAN_SWITCHES)
+    add_reading_options(pl, PLAN_SWITCHES, for_plan_files(DEFAULT))
     pl.set_defaults(func=cmd_plan)
 
     ta = sub.add_parser("table", help="reproduce the paper's Table I (resumable)")

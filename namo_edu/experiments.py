@@ -1416,7 +1416,8 @@ class Preset:
     n_trials
         Trials per clutter level.
     layout
-        ``"grid"`` or ``"scatter"``.
+        A layout of :data:`LAYOUTS`, or None for the default reading's
+        (:data:`~namo_edu.readings.DEFAULT`, whose other switches the trials take too).
     ablations
         The ablations to run (``"none"`` for the planners as they are).
     settings
@@ -1427,7 +1428,7 @@ class Preset:
     planners: tuple[str, ...]
     clutter: tuple[float, ...]
     n_trials: int
-    layout: str
+    layout: str | None
     ablations: tuple[str, ...]
     settings: SearchSettings
 
@@ -1451,10 +1452,10 @@ class Preset:
 PRESETS: dict[str, Preset] = {
     # Two minutes at most on two cores: 12 plans with small budgets, at 18 % and at 43 %,
     # the paper's turning point (straight-line 0/10, minimal collision 7/10 there).
-    "quick": Preset("quick", PLANNERS, (0.18, 0.43), 2, "grid", ("none",),
+    "quick": Preset("quick", PLANNERS, (0.18, 0.43), 2, None, ("none",),
                     SearchSettings(samples=4, max_level=2, time_limit=20.0)),
     # The paper's Table I (Sec. V): 10 trials at five clutter levels, the paper's settings.
-    "paper": Preset("paper", PLANNERS, PAPER_CLUTTER, PAPER_TRIALS, "grid", ("none",), SearchSettings()),
+    "paper": Preset("paper", PLANNERS, PAPER_CLUTTER, PAPER_TRIALS, None, ("none",), SearchSettings()),
 }
 QUICK = PRESETS["quick"]
 

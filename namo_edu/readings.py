@@ -51,7 +51,7 @@ class Reading:
     Parameters
     ----------
     name
-        A short name for tables and folders (``"default"``, ``"contact=stop"``).
+        A short name for tables and folders (``"original"``, ``"contact=stop"``).
     endpoints
         ``"fixed"`` or ``"sampled"`` (:attr:`SearchSettings.endpoints`).
     contact
@@ -77,7 +77,7 @@ class Reading:
         For a value a switch does not have.
     """
 
-    name: str = "default"
+    name: str = "original"
     endpoints: str = "fixed"
     contact: str = "chain"
     layout: str = "grid"
@@ -193,12 +193,41 @@ def reading_text(switches: Mapping[str, Any]) -> str:
     return ", ".join(f"{k}={value(v)}" for k, v in switches.items()) or "—"
 
 
+#: The package's original choices, before the readings were measured: the base the declared
+#: readings change one switch (or a few) at a time.
+ORIGINAL = Reading("original")
+
 #: The package's default reading (design §1.1): the one the declared distance to the
-#: paper's Table I picks among those the text allows (docs/readings.md).
-DEFAULT = Reading()
+#: paper's Table I picks among the declared readings, all of which the text allows
+#: (docs/readings.md). ``paper_room``, ``namo-edu table`` and the notebooks use it;
+#: ``namo-edu plan`` and :func:`~namo_edu.planners.plan` keep the scenario's own query
+#: (:func:`for_plan_files`).
+DEFAULT = ORIGINAL
 
 
-def one_at_a_time(base: Reading = DEFAULT) -> list[Reading]:
+def for_plan_files(reading: Reading) -> Reading:
+    """``reading`` with the switches that change the plan file's query set back to the original.
+
+    A plan file of ``namo-edu plan`` answers its scenario's query (design §4.2): a robot
+    path from the scenario's start to its goal, a corridor of the scenario's path width,
+    judged along the continuous motion. The ``endpoints``, ``corridor`` and ``footprint``
+    readings change that query, so plans keep :data:`ORIGINAL`'s unless asked otherwise;
+    the contact rule, the push cap and the start/goal rule are the reading's.
+
+    Parameters
+    ----------
+    reading
+        A reading.
+
+    Returns
+    -------
+    Reading
+    """
+    return dataclasses.replace(reading, endpoints=ORIGINAL.endpoints, corridor=ORIGINAL.corridor,
+                               footprint=ORIGINAL.footprint)
+
+
+def one_at_a_time(base: Reading = ORIGINAL) -> list[Reading]:
     """``base``, then every switch flipped alone to each of its other values (design §1.1).
 
     Parameters
@@ -209,14 +238,14 @@ def one_at_a_time(base: Reading = DEFAULT) -> list[Reading]:
     Returns
     -------
     list of Reading
-        Named ``default`` and ``switch=value`` (the jittered grid at amplitude 0.5).
+        ``base`` under its own name, then ``switch=value`` (the jittered grid at amplitude 0.5).
 
     Examples
     --------
     >>> [r.name for r in one_at_a_time()][:4]
-    ['default', 'endpoints=sampled', 'contact=stop', 'layout=scatter']
+    ['original', 'endpoints=sampled', 'contact=stop', 'layout=scatter']
     """
-    out = [dataclasses.replace(base, name="default")]
+    out = [base]
     for key, values in SWITCHES.items():
         for v in values:
             if v == getattr(base, key):
@@ -232,7 +261,7 @@ def one_at_a_time(base: Reading = DEFAULT) -> list[Reading]:
     return out
 
 
-def combinations(base: Reading = DEFAULT) -> list[Reading]:
+def combinations(base: Reading = ORIGINAL) -> list[Reading]:
     """Readings that change several switches together, chosen from the one-at-a-time runs.
 
     In the grid rooms the straight-line planner's 1.5 cm path finds a free band between two
@@ -258,7 +287,7 @@ def combinations(base: Reading = DEFAULT) -> list[Reading]:
     ]
 
 
-def declared(base: Reading = DEFAULT) -> list[Reading]:
+def declared(base: Reading = ORIGINAL) -> list[Reading]:
     """The readings ``namo-edu readings`` measures: :func:`one_at_a_time`, then :func:`combinations`.
 
     Parameters

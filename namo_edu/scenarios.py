@@ -74,10 +74,10 @@ def paper_room(
     clutter: float = 0.37,
     seed: int = 0,
     *,
-    layout: Layout = "grid",
+    layout: Layout | None = None,
     jitter: float | tuple[float, float] | None = None,
     rotation: float = 0.0,
-    start_goal: StartGoal = "free",
+    start_goal: StartGoal | None = None,
     name: str | None = None,
 ) -> Scenario:
     """The paper's experiment room (Sec. V) at ``clutter`` (object area / room area).
@@ -90,7 +90,8 @@ def paper_room(
         Seeds every random choice (jitter, rotation, scatter, start and goal).
     layout
         Reading ``layout`` of design §1.1, for the paper's "20 squares that are near evenly
-        distributed throughout the room" (Sec. V). ``"grid"``: one square per cell of a
+        distributed throughout the room" (Sec. V); None: the default reading's
+        (:data:`namo_edu.readings.DEFAULT`, with its jitter). ``"grid"``: one square per cell of a
         4 (x) × 5 (y) grid, offset inside its cell by ``jitter`` (fractions of the cell's
         slack in x and y). The default jitters x by half the slack and keeps the rows
         aligned: the free bands between rows then turn the full-size body at 18 % only, the
@@ -109,7 +110,8 @@ def paper_room(
     rotation
         Each square turns by a uniform angle in ``[-rotation, rotation]`` (rad).
     start_goal
-        Reading ``start / goal`` of design §1.1, the rule of :func:`sample_end_pose`:
+        Reading ``start / goal`` of design §1.1, the rule of :func:`sample_end_pose`
+        (None: the default reading's):
         ``"free"``, a pose whose full-size body touches no object where one exists (else
         one whose centre is free); ``"room"``, any pose whose body fits in the room (Sec.
         III: "only valid if … the rigid body … fits within the rectangle").
@@ -140,6 +142,14 @@ def paper_room(
     """
     if not 0.0 < clutter <= 0.6:
         raise ScenarioError("paper_room", "clutter", f"must be in (0, 0.6], got {clutter!r}")
+    if layout is None or start_goal is None:
+        from .readings import DEFAULT
+
+        if layout is None:
+            layout = DEFAULT.layout  # type: ignore[assignment]
+            if jitter is None and layout == "jittered":
+                jitter = DEFAULT.jitter
+        start_goal = DEFAULT.start_goal if start_goal is None else start_goal  # type: ignore[assignment]
     if layout not in LAYOUTS:
         raise ScenarioError("paper_room", "layout",
                             f"must be one of {', '.join(LAYOUTS)}, got {layout!r}")

@@ -335,14 +335,14 @@ def test_plan_sampled_endpoints_start_and_end_in_the_zones_and_validate(
 
 def test_readings_writes_its_report_and_resumes(tmp_path: Path) -> None:
     args = ("readings", "-o", "out", "--trials", "1", "--clutter", "18", "--planners", "straight",
-            "--readings", "default,contact=stop", "--no-progress", *TINY)
+            "--readings", "original,contact=stop", "--no-progress", *TINY)
     first = cli(tmp_path, *args)
     assert first.returncode == 0, first.stderr
     assert "(2 run now, 0 already done)" in first.stdout, first.stdout
     out = tmp_path / "out"
     text = (out / "readings.md").read_text(encoding="utf-8")
     assert text.index(reports.DISTANCE_RULE) < text.index("\n|")
-    assert "| default | — |" in text and "| contact=stop | contact=stop |" in text
+    assert "| original | — |" in text and "| contact=stop | contact=stop |" in text
     assert "## Reading `contact=stop`" in text
     assert (out / "readings.png").read_bytes()[:8] == PNG_SIGNATURE
     lines = (out / "results.jsonl").read_text(encoding="utf-8").splitlines()
