@@ -451,6 +451,31 @@ def write_measured(
     return out
 
 
+def solved(rows: Sequence[Mapping[str, Any]], planner: str, clutter: float) -> dict[int, bool]:
+    """Room seed → whether ``planner`` solved it, among ``rows`` at ``clutter``.
+
+    Parameters
+    ----------
+    rows
+        Result rows (one reading's).
+    planner
+        A planner.
+    clutter
+        A clutter level (fraction).
+
+    Returns
+    -------
+    dict
+
+    Examples
+    --------
+    >>> solved([{"planner": "mincol", "clutter": 0.43, "seed": 3, "success": True}], "mincol", 0.43)
+    {3: True}
+    """
+    return {int(r["seed"]): bool(r["success"]) for r in rows
+            if r["planner"] == planner and abs(float(r["clutter"]) - clutter) < 1e-9}
+
+
 def findings(results: Mapping[str, Sequence[Mapping[str, Any]]], readings: Sequence[Reading]) -> list[str]:
     """What the readings' tables show, as sentences computed from the rows.
 

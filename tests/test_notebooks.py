@@ -8,7 +8,8 @@ checked through the widget state nbclient stores: their header must read step 1.
 
 The structure tests read the committed files only: no outputs, no execution counts, no
 stored widget state; one ``parameters`` cell that reads ``NAMO_EDU_FAST``; a title citing
-the paper; an Exercise at the end.
+the paper; an Exercise at the end, followed only by its worked answers (code cells whose
+source is hidden by default).
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ EXPECTED = [
     "06_shrinking_rrt.ipynb",
     "07_minimal_collision.ipynb",
     "08_table_one.ipynb",
+    "09_reproducing_table_one.ipynb",
 ]
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
@@ -61,13 +63,15 @@ EXPECT: dict[str, dict[str, Any]] = {
                     r"IDBFS depth 2: +\d+ pushes \(Level 1: \d+, Level 2: \d+\), [1-9]\d* repeated"]},
     "06": {"mimes": {WIDGET_VIEW}, "header": r"\bsample 0 · shrink step 0 · scale 1\.00 ·.* step 1/\d+$",
            "text": [r"plan: .* · footprint cleared", r"deepest shrink step: [1-9]"]},
-    "07": {"mimes": {WIDGET_VIEW, "image/png"}, "header": r"^IDBFS depth 0 ·.* step 1/\d+$",
-           "text": [r"plan: .* · footprint cleared", r"validated: True",
-                    r"✓ condition 3: objects stationary"]},
+    "07": {"mimes": {WIDGET_VIEW, "image/png", "text/markdown"}, "header": r"^IDBFS depth 0 ·.* step 1/\d+$",
+           "text": [r"\| mincol \| yes \|", r"validated: True", r"✓ condition 3: objects stationary"]},
     "08": {"mimes": {"text/markdown", "image/png"},
            "text": [r"# Table I: successes per clutter level",
                     r"\| rrt \| ours \|", r"\| straight \| ours \|", r"\| mincol \| ours \|",
                     r"no-level2 +success=False"]},
+    "09": {"mimes": {"text/markdown", "image/png"},
+           "text": [r"\| rrt \|", r"\| straight \|", r"\| mincol \|", r"the package's default reading: ",
+                    r"Closest to the paper's Table I: "]},
 }
 
 
@@ -83,7 +87,7 @@ def _ids(paths: list[Path]) -> list[str]:
     return [p.stem for p in paths]
 
 
-def test_the_eight_notebooks_are_there() -> None:
+def test_the_nine_notebooks_are_there() -> None:
     assert [p.name for p in NOTEBOOKS] == EXPECTED
     assert set(EXPECT) == {_stem(p) for p in NOTEBOOKS}
 
@@ -122,8 +126,13 @@ def test_title_prose_and_exercise(path: Path) -> None:
     first, last = nb.cells[0], nb.cells[-1]
     assert first.cell_type == "markdown" and first.source.startswith("# "), f"{path.name}: no title"
     assert re.search(r"Sec\. (III|IV|V)", first.source), f"{path.name}: the title cell cites no section"
-    assert last.cell_type == "markdown" and re.match(r"#+ *Exercise", last.source), (
-        f"{path.name}: the last cell must be an Exercise")
+    marks = [i for i, c in enumerate(nb.cells) if c.cell_type == "markdown"]
+    exercise = nb.cells[marks[-1]]
+    assert re.match(r"#+ *Exercise", exercise.source), f"{path.name}: the last prose cell must be an Exercise"
+    answers = nb.cells[marks[-1] + 1:]
+    hidden = [c.cell_type == "code" and c.metadata.get("jupyter", {}).get("source_hidden") for c in answers]
+    assert all(hidden), f"{path.name}: after the Exercise come only its answers, hidden by default"
+    assert last is exercise or answers
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
