@@ -160,7 +160,8 @@ napoleon_use_ivar = True  # "Attributes" as fields: no second target beside auto
 API_MODULES = [
     "namo_edu.model", "namo_edu.geometry", "namo_edu.physics", "namo_edu.scenarios",
     "namo_edu.placement", "namo_edu.push_search", "namo_edu.rrt", "namo_edu.planners",
-    "namo_edu.trace", "namo_edu.validate", "namo_edu.experiments", "namo_edu.viz",
+    "namo_edu.trace", "namo_edu.validate", "namo_edu.readings", "namo_edu.experiments",
+    "namo_edu.reports", "namo_edu.viz",
 ]
 OPTIONAL_API_MODULES = ["namo_edu.narration", "namo_edu.pseudocode", "namo_edu.views", "namo_edu.widgets",
                         "namo_edu.course"]
