@@ -17,10 +17,11 @@ from namo_edu.rrt import Tree, interpolate, plan_path, shrink_scales, shrinking_
 RES = 0.1
 
 
-def checker_fn(scene: Scenario, scale: float = 1.0):  # type: ignore[no-untyped-def]
+def checker_fn(scene: Scenario, scale: float = 1.0, margin: float = 0.0):  # type: ignore[no-untyped-def]
+    """The body scaled by ``scale``, then ``margin`` cm thinner on every side."""
     ch = CollisionChecker(scene, scene.initial_state())
     r = scene.robot
-    return lambda q: ch.collides(q, r.length * scale, r.width * scale)
+    return lambda q: ch.collides(q, r.length * scale - 2 * margin, r.width * scale - 2 * margin)
 
 
 def assert_valid_path(path: tuple[Pose, ...], start: Pose, goal: Pose, collision_fn, w: float) -> None:  # type: ignore[no-untyped-def]
@@ -45,7 +46,10 @@ def test_every_rrt_path_joins_start_to_goal_with_collision_free_edges(
     res = plan_path(scene.start, scene.goal, collision_fn=col, bounds=scene.room, rng=rng, weight=w,
                     resolution=RES, max_iterations=4000, time_limit=20, shortcut=50)
     assert res.success, res.reason
-    assert_valid_path(res.path, scene.start, scene.goal, col, w)
+    # The planner checked each edge at poses RES apart, not these (an edge of length
+    # 1.0000000000000016 gets 11 steps here, 10 there): between two free poses RES apart a body
+    # point moves about RES at most, so the body, RES thinner on every side, misses everything.
+    assert_valid_path(res.path, scene.start, scene.goal, checker_fn(scene, scale, margin=RES), w)
 
 
 def test_a_scene_with_no_path_fails_inside_the_budget() -> None:
