@@ -50,18 +50,22 @@ def test_rrt_baseline_fails_where_the_start_overlaps_objects() -> None:
     assert plan_to_dict(result)["stats"]["reason"] == "the start pose is in collision"
 
 
-ROOMS = [(0.18, 1), (0.18, 6), (0.37, 2), (0.37, 5), (0.43, 3), (0.49, 4), (0.56, 1)]
+NO_PLAN = "no plan up to IDBFS depth 1 with 3 paths per depth"
+#: (clutter, seed, the outcome of ``mincol`` with FAST): pushes made, or the reason it failed.
+ROOMS = [(0.18, 1, 8), (0.18, 6, 2), (0.37, 2, NO_PLAN), (0.37, 5, 4), (0.43, 3, 3), (0.49, 4, 4),
+         (0.56, 1, NO_PLAN)]
 
 
-@pytest.mark.parametrize(("clutter", "seed"), ROOMS)
-def test_mincol_plans_pass_the_validator(clutter: float, seed: int) -> None:
+@pytest.mark.parametrize(("clutter", "seed", "outcome"), ROOMS)
+def test_mincol_plans_pass_the_validator(clutter: float, seed: int, outcome: int | str) -> None:
     scene = scenarios.paper_room(clutter, seed)
     result = plan(scene, "mincol", seed, FAST)
-    if result.success:  # every success must survive the independent check
-        assert validated(result)
-        assert result.robot_path[0] == scene.start and result.robot_path[-1] == scene.goal
-    else:
-        assert result.reason
+    if isinstance(outcome, str):  # every candidate searched to depth 1, inside the budget
+        assert (result.success, result.reason, result.pushes) == (False, outcome, ())
+        return
+    assert (result.success, result.reason, len(result.pushes)) == (True, "footprint cleared", outcome)
+    assert validated(result)  # every success must survive the independent check
+    assert result.robot_path[0] == scene.start and result.robot_path[-1] == scene.goal
 
 
 def test_mincol_shrinks_and_pushes_at_43_percent() -> None:
