@@ -598,13 +598,16 @@ def _read_push_file(path: str, scene: Scenario) -> tuple[str, float, float | Non
     data = parse_json_text(read_text(path, UsageError), path, UsageError)
     if not isinstance(data, dict) or data.get("format") != "namo-edu/push@1":
         raise UsageError(path, "format", "must be 'namo-edu/push@1' (a push file)")
-    obj, angle = data.get("object"), data.get("angle")
+    for key in ("scenario", "object", "angle"):
+        if key not in data:
+            raise UsageError(path, key, "missing required key")
+    obj, angle = data["object"], data["angle"]
     if not isinstance(obj, str) or obj not in scene.names:
-        raise UsageError(path, "object", f"names no object of scenario {scene.name!r}")
+        raise UsageError(path, "object", f"names no object of scenario {scene.name!r}, got {obj!r}")
     if isinstance(angle, bool) or not isinstance(angle, int | float) or not math.isfinite(angle):
-        raise UsageError(path, "angle", "must be a finite number")
-    if data.get("scenario") != scene.name:
-        raise UsageError(path, "scenario", f"is for {data.get('scenario')!r}, not {scene.name!r}")
+        raise UsageError(path, "angle", f"must be a finite number, got {angle!r}")
+    if data["scenario"] != scene.name:
+        raise UsageError(path, "scenario", f"is for {data['scenario']!r}, not {scene.name!r}")
     reading = data.get("reading")
     if reading is None:  # a file from before the readings: the cap it covered, or the default
         dist = data.get("distance")
@@ -614,7 +617,10 @@ def _read_push_file(path: str, scene: Scenario) -> tuple[str, float, float | Non
         return obj, float(angle), PhysicsSettings().max_distance, "chain"
     if not isinstance(reading, dict):
         raise UsageError(path, "reading", "must be an object {contact, push_cap}")
-    contact, cap = reading.get("contact"), reading.get("push_cap")
+    for key in ("contact", "push_cap"):  # push_cap null is "no cap": it must be said
+        if key not in reading:
+            raise UsageError(path, f"reading.{key}", "missing required key")
+    contact, cap = reading["contact"], reading["push_cap"]
     if contact not in CONTACT_RULES:
         raise UsageError(path, "reading.contact",
                          f"must be one of {', '.join(CONTACT_RULES)}, got {contact!r}")

@@ -697,13 +697,17 @@ def polygons_overlap(a: Sequence[Point], b: Sequence[Point]) -> bool:
 
 
 class _Reader:
-    """Field-by-field validation with error messages that name the field."""
+    """Field-by-field validation with error messages that name the field.
 
-    def __init__(self, source: str) -> None:
+    ``error`` is the :class:`NamoError` subclass raised (the trace reader gives its own).
+    """
+
+    def __init__(self, source: str, error: type[NamoError] = ScenarioError) -> None:
         self.source = source
+        self.error = error
 
-    def fail(self, fld: str, problem: str) -> ScenarioError:
-        return ScenarioError(self.source, fld, problem)
+    def fail(self, fld: str, problem: str) -> NamoError:
+        return self.error(self.source, fld, problem)
 
     def obj(self, value: Any, fld: str, required: set[str], optional: set[str]) -> dict[str, Any]:
         if not isinstance(value, dict):

@@ -23,14 +23,18 @@ from collections.abc import Iterator
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+import numpy as np
+
 from .model import (
     Frame,
     NamoError,
     Point,
     Pose,
     Scenario,
-    ScenarioError,
     WorldState,
+    _join,
+    _kind,
+    _Reader,
     parse_json_text,
     read_text,
     scenario_from_dict,
@@ -386,7 +390,12 @@ class SearchTrace:
 
     @classmethod
     def from_dict(cls, data: Any, source: str = "<trace>") -> SearchTrace:
-        """Read a ``namo-edu/trace@1`` document.
+        """Read a ``namo-edu/trace@1`` document, checking every field the explorers read.
+
+        A missing key or a value of the wrong kind is refused with one line that names the
+        field, e.g. ``trace.json: nodes[3].before: must be the index of a state (0 … 41),
+        got 57``: the states, regions and nodes, every event's fields by its kind (as the
+        narration and the views read them), the RRT attempts and their trees.
 
         Parameters
         ----------
@@ -402,29 +411,51 @@ class SearchTrace:
         Raises
         ------
         TraceError
-            A wrong format or a malformed field.
+            A wrong format, a missing key or a malformed field, naming it.
         namo_edu.model.ScenarioError
             An invalid embedded scene.
+
+        Examples
+        --------
+        >>> doc = SearchTrace("demo", "straight").to_dict()
+        >>> SearchTrace.from_dict(doc).planner
+        'straight'
+        >>> del doc["states"]
+        >>> SearchTrace.from_dict(doc, "trace.json")
+        Traceback (most recent call last):
+        ...
+        namo_edu.trace.TraceError: trace.json: states: missing required key
         """
+        r = _TraceReader(source)
         if not isinstance(data, dict) or data.get("format") != TRACE_FORMAT:
             raise TraceError(source, "format", f"must be {TRACE_FORMAT!r}")
-        try:
-            states = [WorldState(tuple(Pose(*map(float, p)) for p in s)) for s in data["states"]]
-            trace = cls(str(data["scenario"]), str(data["planner"]), states,
-                        [[[(float(x), float(y)) for x, y in poly] for poly in r]
-                         for r in data["regions"]])
-            trace.nodes = [_node_from_dict(n) for n in data["nodes"]]
-            trace.events = [TraceEvent(str(e["kind"]), {k: v for k, v in e.items() if k != "kind"})
-                            for e in data["events"]]
-            trace.rrt = list(data.get("rrt", []))
-            trace.reading = dict(data.get("reading") or {})
-            if data.get("scene") is not None:
-                trace.scene = scenario_from_dict(data["scene"], f"{source}: scene")
-        except ScenarioError:
-            raise
-        except (KeyError, TypeError, ValueError) as exc:
-            raise TraceError(source, "", f"malformed trace ({exc!r})") from None
-        trace._state_index = {s: i for i, s in enumerate(states)}
+        r.require(data, "", ("scenario", "planner", "states", "regions", "nodes", "events"))
+        scene = None
+        if data.get("scene") is not None:
+            scene = scenario_from_dict(data["scene"], f"{source}: scene")
+        r.names = set(scene.names) if scene is not None else None
+        n_objects = len(scene.obstacles) if scene is not None else None
+        states = [r.state(st, f"states[{i}]") for i, st in enumerate(r.items(data["states"], "states"))]
+        for i, st in enumerate(states):
+            if n_objects is not None and len(st.poses) != n_objects:
+                raise r.fail(f"states[{i}]", f"must hold {n_objects} poses (one per object of the scene), "
+                             f"got {len(st.poses)}")
+        regions = [r.region(g, f"regions[{i}]") for i, g in enumerate(r.items(data["regions"], "regions"))]
+        raw_nodes = r.items(data["nodes"], "nodes")
+        r.sizes = {"node": len(raw_nodes), "state": len(states), "region": len(regions)}
+        trace = cls(r.value(data["scenario"], "scenario", "str"), r.value(data["planner"], "planner", "str"),
+                    states, regions)
+        trace.scene = scene
+        trace.nodes = [r.node(n, i) for i, n in enumerate(raw_nodes)]
+        rrt = data.get("rrt", [])
+        trace.rrt = [r.attempt(a, f"rrt[{i}]") for i, a in enumerate(r.items(rrt, "rrt"))]
+        r.sizes["attempt"] = len(trace.rrt)
+        trace.events = [r.event(e, f"events[{i}]") for i, e in enumerate(r.items(data["events"], "events"))]
+        reading = data.get("reading")
+        if reading is not None and not isinstance(reading, dict):
+            raise r.fail("reading", f"must be an object (the switches of design §1.1), got {_kind(reading)}")
+        trace.reading = dict(reading or {})
+        trace._state_index = {st: i for i, st in enumerate(states)}
         return trace
 
     def save(self, path: str | os.PathLike[str]) -> None:
@@ -472,20 +503,227 @@ def _node_to_dict(n: TraceNode) -> dict[str, Any]:
     return d
 
 
-def _node_from_dict(d: dict[str, Any]) -> TraceNode:
-    frames = tuple(
-        Frame(float(f["t"]), Pose(*f["pusher"]) if f["pusher"] is not None else None,
-              tuple((str(name), Pose(*p)) for name, p in f["poses"]))
-        for f in d["frames"]
-    )
-    return TraceNode(
-        id=int(d["id"]), parent=None if d["parent"] is None else int(d["parent"]),
-        level=int(d["level"]), depth_limit=int(d["depth_limit"]), placement=int(d["placement"]),
-        subgoal=str(d["subgoal"]), object=d["object"],
-        angle=None if d["angle"] is None else float(d["angle"]), region=int(d["region"]),
-        goal=str(d["goal"]), status=str(d["status"]), result=str(d["result"]),
-        distance=float(d["distance"]), blocking=d["blocking"], moved=tuple(d["moved"]),
-        before=int(d["before"]), after=int(d["after"]),
-        overlap_before=tuple(d["overlap_before"]), overlap_after=tuple(d["overlap_after"]),
-        cached=bool(d["cached"]), frames=frames,
-    )
+#: What each kind of event must hold — the fields the queries, the narration and the views
+#: read — and of what kind: ``node`` / ``attempt`` an index of a node / an RRT attempt, ``name``
+#: an object of the scene, ``blocking`` one or ``"wall"``.
+_EVENT_FIELDS: dict[str, dict[str, str]] = {
+    "depth": {"depth": "int"},
+    "placement": {"index": "int"},
+    "subgoal": {"node": "node", "object": "name", "overlapping": "names"},
+    "queued": {"node": "node", "object": "name", "level": "int"},
+    "level": {"level": "int", "object": "name"},
+    "expand": {"node": "node", "object": "name", "level": "int"},
+    "push": {"node": "node"},
+    "blocker": {"node": "node", "object": "blocking", "blocked": "name"},
+    "pruned": {"reason": "str"},
+    "solved": {"node": "node", "object": "name", "pushes": "int"},
+    "subgoal_failed": {"object": "name", "depth_limit": "int"},
+    "shrink": {"attempt": "attempt", "sample": "int", "scale": "number", "area": "number", "success": "bool",
+               "reason": "str"},
+    "plan": {"success": "bool", "reason": "str", "pushes": "int"},
+}
+_STATUSES = ("root", "cleared", "blocked", "infeasible", "capped")
+_RESULTS = ("solved", "subgoal", "failed", "")
+
+
+class _TraceReader(_Reader):
+    """The field checks of :meth:`SearchTrace.from_dict`: each names the field at fault."""
+
+    def __init__(self, source: str) -> None:
+        super().__init__(source, TraceError)
+        self.names: set[str] | None = None  # the scene's objects, when the trace holds its scene
+        self.sizes: dict[str, int] = {}
+
+    def require(self, d: Any, fld: str, keys: tuple[str, ...]) -> dict[str, Any]:
+        if not isinstance(d, dict):
+            raise self.fail(fld, f"must be a JSON object, got {_kind(d)}")
+        for k in keys:
+            if k not in d:
+                raise self.fail(_join(fld, k), "missing required key")
+        return d
+
+    def items(self, v: Any, fld: str) -> list[Any]:
+        if isinstance(v, tuple):  # a document made by to_dict, not read from JSON
+            v = list(v)
+        if not isinstance(v, list):
+            raise self.fail(fld, f"must be a list, got {_kind(v)}")
+        return v
+
+    def numbers(self, value: Any, fld: str, n: int) -> list[float]:
+        return super().numbers(list(value) if isinstance(value, tuple) else value, fld, n)
+
+    def integer(self, v: Any, fld: str, low: int = 0) -> int:
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise self.fail(fld, f"must be an integer, got {_kind(v)}")
+        if v < low:
+            raise self.fail(fld, f"must be ≥ {low}, got {v}")
+        return v
+
+    def index(self, v: Any, fld: str, what: str) -> int:
+        """An index into the trace's nodes, states, regions or RRT attempts (``what``)."""
+        n = self.sizes[what]
+        if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v < n:
+            among = f"0 … {n - 1}" if n else "there is none"
+            label = {"attempt": "an RRT attempt"}.get(what, f"a {what}")
+            raise self.fail(fld, f"must be the index of {label} ({among}), got {v!r}")
+        return v
+
+    def boolean(self, v: Any, fld: str) -> bool:
+        if not isinstance(v, bool):
+            raise self.fail(fld, f"must be true or false, got {_kind(v)}")
+        return v
+
+    def name(self, v: Any, fld: str, wall: bool = False) -> str:
+        if not isinstance(v, str):
+            raise self.fail(fld, f"must be an object's name, got {_kind(v)}")
+        if self.names is not None and v not in self.names and not (wall and v == "wall"):
+            raise self.fail(fld, f"no object {v!r} in the trace's scene")
+        return v
+
+    def names_of(self, v: Any, fld: str) -> tuple[str, ...]:
+        return tuple(self.name(x, f"{fld}[{i}]") for i, x in enumerate(self.items(v, fld)))
+
+    def state(self, v: Any, fld: str) -> WorldState:
+        return WorldState(tuple(self.pose(p, f"{fld}[{j}]") for j, p in enumerate(self.items(v, fld))))
+
+    def pose(self, v: Any, fld: str) -> Pose:
+        x, y, theta = self.numbers(v, fld, 3)
+        return Pose(x, y, theta)
+
+    def region(self, v: Any, fld: str) -> list[list[Point]]:
+        return [self.points(poly, f"{fld}[{j}]") for j, poly in enumerate(self.items(v, fld))]
+
+    def points(self, v: Any, fld: str) -> list[Point]:
+        out: list[Point] = []
+        for i, p in enumerate(self.items(v, fld)):
+            x, y = self.numbers(p, f"{fld}[{i}]", 2)
+            out.append((x, y))
+        return out
+
+    def value(self, v: Any, fld: str, kind: str) -> Any:
+        if kind in ("node", "attempt"):
+            return self.index(v, fld, kind)
+        if kind == "int":
+            return self.integer(v, fld)
+        if kind == "number":
+            return self.number(v, fld)
+        if kind == "bool":
+            return self.boolean(v, fld)
+        if kind in ("name", "blocking"):
+            return self.name(v, fld, wall=kind == "blocking")
+        if kind == "names":
+            return self.names_of(v, fld)
+        if not isinstance(v, str):
+            raise self.fail(fld, f"must be a string, got {_kind(v)}")
+        return v
+
+    def node(self, d: Any, i: int) -> TraceNode:
+        fld = f"nodes[{i}]"
+        d = self.require(d, fld, tuple(TraceNode.__dataclass_fields__))
+        if d["id"] != i or isinstance(d["id"], bool):
+            raise self.fail(f"{fld}.id", f"must be {i} (the node's place in the list), got {d['id']!r}")
+        status, result = d["status"], d["result"]
+        if status not in _STATUSES:
+            raise self.fail(f"{fld}.status", f"must be one of {', '.join(_STATUSES)}, got {status!r}")
+        if result not in _RESULTS:
+            raise self.fail(f"{fld}.result", f"must be solved, subgoal, failed or \"\", got {result!r}")
+        root = status == "root"
+        frames = tuple(self.frame(f, f"{fld}.frames[{k}]")
+                       for k, f in enumerate(self.items(d["frames"], f"{fld}.frames")))
+        return TraceNode(
+            id=i, parent=None if d["parent"] is None else self.index(d["parent"], f"{fld}.parent", "node"),
+            level=self.integer(d["level"], f"{fld}.level"),
+            depth_limit=self.integer(d["depth_limit"], f"{fld}.depth_limit"),
+            placement=self.integer(d["placement"], f"{fld}.placement"),
+            subgoal=self.name(d["subgoal"], f"{fld}.subgoal"),
+            object=None if root and d["object"] is None else self.name(d["object"], f"{fld}.object"),
+            angle=None if root and d["angle"] is None else self.number(d["angle"], f"{fld}.angle"),
+            region=self.index(d["region"], f"{fld}.region", "region"),
+            goal=self.name(d["goal"], f"{fld}.goal"), status=status, result=result,
+            distance=self.number(d["distance"], f"{fld}.distance"),
+            blocking=None if d["blocking"] is None else self.name(d["blocking"], f"{fld}.blocking", True),
+            moved=self.names_of(d["moved"], f"{fld}.moved"),
+            before=self.index(d["before"], f"{fld}.before", "state"),
+            after=self.index(d["after"], f"{fld}.after", "state"),
+            overlap_before=self.names_of(d["overlap_before"], f"{fld}.overlap_before"),
+            overlap_after=self.names_of(d["overlap_after"], f"{fld}.overlap_after"),
+            cached=self.boolean(d["cached"], f"{fld}.cached"), frames=frames,
+        )
+
+    def frame(self, f: Any, fld: str) -> Frame:
+        f = self.require(f, fld, ("t", "pusher", "poses"))
+        poses = []
+        for k, entry in enumerate(self.items(f["poses"], f"{fld}.poses")):
+            if not isinstance(entry, list | tuple) or len(entry) != 2:
+                raise self.fail(f"{fld}.poses[{k}]", "must be [name, [x, y, theta]]")
+            at = f"{fld}.poses[{k}]"
+            poses.append((self.name(entry[0], f"{at}[0]"), self.pose(entry[1], f"{at}[1]")))
+        pusher = None if f["pusher"] is None else self.pose(f["pusher"], f"{fld}.pusher")
+        return Frame(self.number(f["t"], f"{fld}.t"), pusher, tuple(poses))
+
+    def event(self, e: Any, fld: str) -> TraceEvent:
+        e = self.require(e, fld, ("kind",))
+        kind = self.value(e["kind"], f"{fld}.kind", "str")
+        fields = dict(_EVENT_FIELDS.get(kind, {}))
+        if kind == "placement":  # a straight path's placement, or a candidate path of mincol
+            fields.update({"scale": "number"} if "path" in e else {"center": "point", "angle": "number"})
+            if e.get("objects"):
+                fields.update({"objects": "names", "overlap": "number"})
+        elif kind == "pruned" and "placement" not in e:
+            fields.update({"node": "node", "object": "name"})
+        if "node" in e:
+            fields.setdefault("node", "node")
+        self.require(e, fld, tuple(fields))
+        for key, what in fields.items():
+            if what == "point":
+                self.numbers(e[key], f"{fld}.{key}", 2)
+            else:
+                self.value(e[key], f"{fld}.{key}", what)
+        if kind == "queued" and e.get("position") is not None:
+            self.integer(e["position"], f"{fld}.position")
+        if kind == "placement" and "path" in e:
+            self.path(e["path"], f"{fld}.path")
+        return TraceEvent(kind, {k: v for k, v in e.items() if k != "kind"})
+
+    def path(self, v: Any, fld: str) -> int:
+        """A list of poses (a path, a tree's nodes), checked at once; element by element on failure.
+
+        Returns the number of poses.
+        """
+        if not self.items(v, fld):
+            return 0
+        try:
+            a = np.asarray(v, dtype=float)
+            ok = a.ndim == 2 and a.shape[1] == 3 and bool(np.isfinite(a).all())
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
+            for i, p in enumerate(v):
+                self.pose(p, f"{fld}[{i}]")
+            raise self.fail(fld, "must be a list of [x, y, theta]")
+        return len(v)
+
+    def attempt(self, a: Any, fld: str) -> dict[str, Any]:
+        a = self.require(a, fld, ("sample", "depth", "scale", "area", "success", "reason", "start_tree",
+                                  "goal_tree", "meet", "path"))
+        for key, what in (("sample", "int"), ("depth", "int"), ("scale", "number"), ("area", "number"),
+                          ("success", "bool"), ("reason", "str")):
+            self.value(a[key], f"{fld}.{key}", what)
+        for key in ("start_tree", "goal_tree"):
+            tree = self.require(a[key], f"{fld}.{key}", ("q", "parent"))
+            n = self.path(tree["q"], f"{fld}.{key}.q")
+            if n == 0:
+                raise self.fail(f"{fld}.{key}.q", "must hold the tree's root at least")
+            parent = self.items(tree["parent"], f"{fld}.{key}.parent")
+            if len(parent) != n:
+                raise self.fail(f"{fld}.{key}.parent", f"must have one entry per node ({n}), "
+                                f"got {len(parent)}")
+            p = np.asarray(parent)
+            if p.dtype.kind != "i" or not ((p >= -1) & (p < n)).all():
+                k = next(k for k, v in enumerate(parent)
+                         if isinstance(v, bool) or not isinstance(v, int) or not -1 <= v < n)
+                raise self.fail(f"{fld}.{key}.parent[{k}]", f"must be a node index or -1, got {parent[k]!r}")
+        if a["meet"] is not None:
+            self.numbers(a["meet"], f"{fld}.meet", 3)
+        self.path(a["path"], f"{fld}.path")
+        return dict(a)

@@ -81,6 +81,13 @@ def _num(v: Any, source: str, fld: str) -> float:
     return float(v)
 
 
+def _key(d: dict[str, Any], key: str, source: str, fld: str) -> Any:
+    """``d[key]``, or a PlanFileError naming ``fld`` if the key is missing."""
+    if key not in d:
+        raise PlanFileError(source, fld, "missing required key")
+    return d[key]
+
+
 def _points(v: Any, source: str, fld: str) -> list[Point]:
     if not isinstance(v, list) or len(v) < 3:
         raise PlanFileError(source, fld, "must be a list of at least 3 [x, y] points")
@@ -156,44 +163,55 @@ def check_plan_document(data: Any, scenario: Scenario, source: str = "<plan>") -
     if data.get("format") != PLAN_FORMAT:
         raise PlanFileError(source, "format",
                             f"must be {PLAN_FORMAT!r}, got {data.get('format')!r}")
-    for key in ("scenario", "success", "pushes", "final_obstacles"):
-        if key not in data:
-            raise PlanFileError(source, key, "missing required key")
+    for key in ("scenario", "planner", "success", "pushes", "final_obstacles"):
+        _key(data, key, source, key)
     if data["scenario"] != scenario.name:
         raise PlanFileError(source, "scenario",
                             f"plan is for scenario {data['scenario']!r}, not {scenario.name!r}")
+    if not isinstance(data["planner"], str):
+        raise PlanFileError(source, "planner", f"must be a planner's name, got {data['planner']!r}")
     if not isinstance(data["success"], bool):
         raise PlanFileError(source, "success", "must be true or false")
     if not isinstance(data["pushes"], list):
         raise PlanFileError(source, "pushes", "must be a list")
     for i, p in enumerate(data["pushes"]):
-        if not isinstance(p, dict) or not isinstance(p.get("object"), str):
+        if not isinstance(p, dict):
+            raise PlanFileError(source, f"pushes[{i}]", "must be an object {object, angle, distance, level}")
+        if not isinstance(_key(p, "object", source, f"pushes[{i}].object"), str):
             raise PlanFileError(source, f"pushes[{i}].object", "must name an object")
         if p["object"] not in scenario.names:
             raise PlanFileError(source, f"pushes[{i}].object", f"no object {p['object']!r} in the scenario")
-        _num(p.get("angle"), source, f"pushes[{i}].angle")
+        _num(_key(p, "angle", source, f"pushes[{i}].angle"), source, f"pushes[{i}].angle")
     finals = data["final_obstacles"]
     if not isinstance(finals, list):
         raise PlanFileError(source, "final_obstacles", "must be a list")
     seen: set[str] = set()
     for i, o in enumerate(finals):
-        if not isinstance(o, dict) or not isinstance(o.get("name"), str):
+        if not isinstance(o, dict):
+            raise PlanFileError(source, f"final_obstacles[{i}]", "must be an object {name, vertices}")
+        if not isinstance(_key(o, "name", source, f"final_obstacles[{i}].name"), str):
             raise PlanFileError(source, f"final_obstacles[{i}].name", "must be a string")
         if o["name"] in seen:
             raise PlanFileError(source, f"final_obstacles[{i}].name", f"{o['name']!r} is listed twice")
         seen.add(o["name"])
-        _points(o.get("vertices"), source, f"final_obstacles[{i}].vertices")
+        vertices = _key(o, "vertices", source, f"final_obstacles[{i}].vertices")
+        _points(vertices, source, f"final_obstacles[{i}].vertices")
     if "corridor" in data:
         c = data["corridor"]
         if not isinstance(c, dict):
             raise PlanFileError(source, "corridor", "must be an object")
-        center = c.get("center")
+        center = _key(c, "center", source, "corridor.center")
         if not isinstance(center, list) or len(center) != 2:
             raise PlanFileError(source, "corridor.center", "must be [x, y]")
         for k in range(2):
             _num(center[k], source, f"corridor.center[{k}]")
         for key in ("angle", "length", "width"):
-            _num(c.get(key), source, f"corridor.{key}")
+            _num(_key(c, key, source, f"corridor.{key}"), source, f"corridor.{key}")
+    stats = data.get("stats", {})
+    if not isinstance(stats, dict):
+        raise PlanFileError(source, "stats", f"must be an object, got {stats!r}")
+    if "reason" in stats and not isinstance(stats["reason"], str):
+        raise PlanFileError(source, "stats.reason", f"must be a string, got {stats['reason']!r}")
     reading = data.get("reading", {})
     if not isinstance(reading, dict):
         raise PlanFileError(source, "reading", "must be an object (the switches of design §1.1)")
