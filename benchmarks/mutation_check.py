@@ -138,7 +138,8 @@ def run_tests(mutation: Mutation | None, tests: tuple[str, ...] = TESTS) -> Outc
         t0 = time.perf_counter()
         run = subprocess.run(args, cwd=copy, env=env, capture_output=True, text=True)
         seconds = time.perf_counter() - t0
-    failed = [ln for ln in run.stdout.splitlines() if ln.startswith(("FAILED", "ERROR"))]
+    failed = [ln.split(" - ")[0].replace(f"{ROOT}/", "").replace("../", "").split("tests/", 1)[-1]
+              for ln in run.stdout.splitlines() if ln.startswith(("FAILED", "ERROR"))]
     last = run.stdout.strip().splitlines()[-1:] or [run.stderr.strip()]
     detail = failed[0] if failed else last[0]
     return Outcome(name, run.returncode != 0, seconds, detail)
