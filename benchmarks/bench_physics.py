@@ -72,7 +72,7 @@ def bare_space(
 
 
 def bench_push(repeats: int) -> dict[str, float]:
-    scene = scenarios.paper_room(0.43, 0)
+    scene = scenarios.paper_room(0.43, 0, layout="grid")
     s = PhysicsSettings()
     world = World(scene, s)
     start = scene.initial_state()
@@ -132,7 +132,7 @@ def bench_push(repeats: int) -> dict[str, float]:
 
 
 def bench_collision(repeats: int) -> dict[str, float]:
-    scene = scenarios.paper_room(0.43, 0)
+    scene = scenarios.paper_room(0.43, 0, layout="grid")
     state = scene.initial_state()
     rng = np.random.default_rng(0)
     x0, y0, x1, y1 = scene.room

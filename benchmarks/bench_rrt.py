@@ -117,7 +117,7 @@ def main() -> None:
     rows = []
     for clutter, scale in SETTINGS:
         for seed in range(args.seeds):
-            scene = scenarios.paper_room(clutter, seed)
+            scene = scenarios.paper_room(clutter, seed, layout="grid")
             ch = CollisionChecker(scene, scene.initial_state())
             ends = np.array([scene.start.as_list(), scene.goal.as_list()])
             if ch.collides(ends, scene.robot.length * scale, scene.robot.width * scale).any():

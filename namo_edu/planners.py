@@ -12,7 +12,7 @@ corridor or robot path, the final state, statistics and the search trace. A fail
 is data (``success=False``), bad options are errors (:class:`PlanError`).
 
 >>> from namo_edu import scenarios
->>> result = plan(scenarios.paper_room(0.18, 0), planner="straight", seed=0)
+>>> result = plan(scenarios.paper_room(0.18, 0, layout="grid"), planner="straight", seed=0)
 >>> result.success, len(result.pushes)
 (True, 0)
 """

@@ -199,10 +199,10 @@ ORIGINAL = Reading("original")
 
 #: The package's default reading (design §1.1): the one the declared distance to the
 #: paper's Table I picks among the declared readings, all of which the text allows
-#: (docs/readings.md). ``paper_room``, ``namo-edu table`` and the notebooks use it;
-#: ``namo-edu plan`` and :func:`~namo_edu.planners.plan` keep the scenario's own query
-#: (:func:`for_plan_files`).
-DEFAULT = ORIGINAL
+#: (docs/readings.md): the squares scattered, every other switch as the original.
+#: ``paper_room``, ``namo-edu table`` and the notebooks use it; ``namo-edu plan`` and
+#: :func:`~namo_edu.planners.plan` keep the scenario's own query (:func:`for_plan_files`).
+DEFAULT = Reading("layout=scatter", layout="scatter")
 
 
 def for_plan_files(reading: Reading) -> Reading:

@@ -510,8 +510,12 @@ def findings(results: Mapping[str, Sequence[Mapping[str, Any]]], readings: Seque
         lo = min(have, key=lambda n: (have[n].rate, n))
         hi = max(have, key=lambda n: (have[n].rate, n))
         low, high = (_num(10 * Fraction(have[n].successes, have[n].trials)) for n in (lo, hi))
-        out.append(f"The {PAPER_NAMES[p]} planner at 43 %: from {low}/10 ({lo}) to {high}/10 ({hi}); "
-                   f"the paper's {paper_cell(p, 'none', 0.43)}/10.")
+        paper = f"the paper's {paper_cell(p, 'none', 0.43)}/10"
+        if low == high:
+            out.append(f"The {PAPER_NAMES[p]} planner at 43 %: {low}/10 under every reading; {paper}.")
+        else:
+            out.append(f"The {PAPER_NAMES[p]} planner at 43 %: from {low}/10 ({lo}) to {high}/10 ({hi}); "
+                       f"{paper}.")
     rejected = {n: sum(1 for row in results[n] if row["validated"] is False) for n in names}
     if any(rejected.values()):
         out.append("Plans the validator rejected against the continuous motion: " + ", ".join(

@@ -61,7 +61,7 @@ def test_field_check_agrees_with_shapely_on_10000_poses_per_scale(clutter: float
 
 def test_field_answers_equal_the_exact_test_near_obstacles() -> None:
     """Poses sampled close to the objects, where the field must defer: same answers as without it."""
-    scene = scenarios.paper_room(0.43, 1)
+    scene = scenarios.paper_room(0.43, 1, layout="grid")
     state = scene.initial_state()
     exact = CollisionChecker(scene, state)
     fast = CollisionChecker(scene, state, field_step=0.05)

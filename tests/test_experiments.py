@@ -31,7 +31,7 @@ FAST_KW: dict[str, Any] = {"samples": 2, "max_level": 1, "time_limit": 20.0}
 FAST = SearchSettings(**FAST_KW)
 # rrt finds a path at once at 18 % (seed 0) and fails at the start pose at 37 %; the
 # straight planner takes about 0.2 s per room.
-CHEAP = ex.trials(["rrt", "straight"], [18, 37], 1)
+CHEAP = ex.trials(["rrt", "straight"], [18, 37], 1, "grid")
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
@@ -86,7 +86,7 @@ def test_rows_have_the_documented_keys_and_a_validated_success_is_a_success() ->
         "rrt", 0.18, 0, "paper_room-grid-c18-s0")
     assert (rrt_free["success"], rrt_free["validated"], rrt_free["pushes"], rrt_free["displacement"]) == (
         True, True, 0, 0.0)
-    scene = paper_room(0.18, 0)
+    scene = paper_room(0.18, 0, layout="grid")
     assert rrt_free["path_length"] >= math.dist((scene.start.x, scene.start.y), (scene.goal.x, scene.goal.y))
     # A planner that finds nothing: not validated at all (null), and it says why.
     assert (rrt_blocked["success"], rrt_blocked["validated"]) == (False, None)
@@ -98,7 +98,7 @@ def test_rows_have_the_documented_keys_and_a_validated_success_is_a_success() ->
 def test_row_metrics_match_the_plan_file() -> None:
     trial = Trial("straight", 0.18, 2, "grid", 2, "none")
     row = ex.run_trial(trial, FAST)
-    scene = paper_room(0.18, 2)
+    scene = paper_room(0.18, 2, layout="grid")
     doc = plan_to_dict(plan(scene, "straight", 2, FAST))
     finals = {o["name"]: polygon_centroid([tuple(v) for v in o["vertices"]]) for o in doc["final_obstacles"]}
     moved = sum(math.dist(o.centroid, finals[o.name]) for o in scene.obstacles)
@@ -124,7 +124,7 @@ def test_a_success_that_the_validator_rejects_is_a_failure(monkeypatch: pytest.M
 def test_path_length_and_displacement_by_hand() -> None:
     assert ex.path_length([Pose(0, 0), Pose(3, 4, 1.0), Pose(3, 0)]) == 9.0
     assert ex.path_length([Pose(1, 1)]) == 0.0
-    scene = paper_room(0.18, 0)
+    scene = paper_room(0.18, 0, layout="grid")
     start = scene.initial_state()
     p0, p5 = start.poses[0], start.poses[5]
     moved = start.replace({0: Pose(p0.x + 3, p0.y + 4, 0.7), 5: Pose(p5.x, p5.y, 1.2)})
@@ -238,12 +238,12 @@ def test_the_plot_overlays_the_papers_points_with_intervals_on_ours(tmp_path: Pa
 # ---------------------------------------------------------------------------- the runner
 
 
-RESUME_TRIALS = ex.trials(["straight"], [18, 37], 5)
+RESUME_TRIALS = ex.trials(["straight"], [18, 37], 5, "grid")
 RESUME_CODE = (
     "import sys\n"
     "from namo_edu.experiments import run_table, trials\n"
     "from namo_edu.push_search import SearchSettings\n"
-    f"run_table(trials(['straight'], [18, 37], 5), SearchSettings(**{FAST_KW!r}), sys.argv[1], "
+    f"run_table(trials(['straight'], [18, 37], 5, 'grid'), SearchSettings(**{FAST_KW!r}), sys.argv[1], "
     "jobs=1, progress=False)\n"
 )
 

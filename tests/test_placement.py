@@ -116,7 +116,7 @@ def _clear_cells(scene: Scenario, maps: OverlapMaps) -> list[tuple[int, int, int
 def test_overlap_map_is_zero_where_the_path_is_clear() -> None:
     """A placement more than two cells from every object reads 0 (to FFT round-off), and no
     map value is negative."""
-    scene = scenarios.paper_room(0.37, 0)
+    scene = scenarios.paper_room(0.37, 0, layout="grid")
     maps = overlap_maps(scene)
     clear = _clear_cells(scene, maps)
     assert len(clear) >= 5
@@ -131,7 +131,7 @@ def test_overlap_map_is_zero_where_the_path_is_clear() -> None:
 def test_overlap_map_is_exactly_zero_where_the_path_is_clear() -> None:
     """Design §2.3: "zero overlap means a path that needs no push" — a clear placement's
     count of overlapping grid points is 0, so its map value should be exactly 0.0."""
-    scene = scenarios.paper_room(0.37, 0)
+    scene = scenarios.paper_room(0.37, 0, layout="grid")
     maps = overlap_maps(scene)
     clear = _clear_cells(scene, maps)
     assert clear
@@ -181,7 +181,7 @@ def _independent_valid(scene: Scenario, maps: OverlapMaps, a: int) -> tuple[np.n
 def test_valid_mask_matches_independent_computation(scene_name: str) -> None:
     """Every cell of every candidate angle: valid ⇔ rectangle in the room and ends in the zones."""
     scene = (scenarios.paper_room(0.37, 1, layout="scatter") if scene_name == "scatter"
-             else scenarios.paper_room(0.37, 0))
+             else scenarios.paper_room(0.37, 0, layout="grid"))
     assert scene.room == (0.0, 0.0, ROOM_W, 38.0)
     maps = overlap_maps(scene)
     assert maps.valid.shape == maps.overlap.shape == (len(maps.angles), 190, 95)
@@ -198,7 +198,7 @@ def test_valid_mask_matches_independent_computation(scene_name: str) -> None:
 def test_valid_cells_on_a_few_known_placements() -> None:
     """Hand-computed at angle 0: start end x − 8.75 ∈ [0, 2] and goal end x + 8.75 ∈ [17, 19]
     give x ∈ [8.75, 10.25]; the rectangle in the room gives y ∈ [0.75, 37.25]."""
-    scene = scenarios.paper_room(0.37, 0)
+    scene = scenarios.paper_room(0.37, 0, layout="grid")
     maps = overlap_maps(scene, angles=np.array([0.0]))
     valid = maps.valid[0]
     cols = np.flatnonzero(valid.any(axis=0))
@@ -214,7 +214,7 @@ def test_valid_cells_on_a_few_known_placements() -> None:
 def test_candidate_angles_symmetric_with_zero_and_maximal() -> None:
     """Symmetric about 0, include 0, 2° apart; the extreme angle's ends still reach both zones
     (|cos θ|·L ≥ 19 − 2·2) and the next 2° step would not."""
-    scene = scenarios.paper_room(0.37, 0)
+    scene = scenarios.paper_room(0.37, 0, layout="grid")
     path = scene.path
     angles = candidate_angles(path, scene.room)
     assert angles.size > 1
@@ -237,7 +237,7 @@ def test_candidate_angles_symmetric_with_zero_and_maximal() -> None:
 
 def test_candidate_angles_empty_when_the_room_is_too_wide() -> None:
     """A 30 cm wide room: 17.5 cm cannot join x ≤ 2 to x ≥ 28 at any angle."""
-    base = scenarios.paper_room(0.18, 0)
+    base = scenarios.paper_room(0.18, 0, layout="grid")
     wide = Scenario("wide", (0.0, 0.0, 30.0, 38.0), (), Pose(1.0, 5.0), Pose(29.0, 5.0))
     assert candidate_angles(base.path, wide.room).size == 0
     maps = overlap_maps(wide)
@@ -312,7 +312,7 @@ def test_acceptance_favours_low_overlap(scatter: Scenario, scatter_maps: Overlap
 def test_grid_room_has_a_free_path_and_plans_without_pushing() -> None:
     """Grid layout, 37 %: a zero-overlap placement exists, so the straight planner succeeds at
     IDBFS depth 0 with no push (design §1, note on the layout)."""
-    scene = scenarios.paper_room(0.37, 0)
+    scene = scenarios.paper_room(0.37, 0, layout="grid")
     maps = overlap_maps(scene)
     x, y, angle, best = maps.best()
     assert best == 0.0

@@ -41,7 +41,7 @@ def test_a_body_corridor_is_as_wide_as_the_robot_and_the_validator_judges_it_so(
 
 @pytest.mark.parametrize(("planner", "seed"), [("mincol", 2), ("rrt", 0)])
 def test_sampled_endpoints_lie_in_their_zones_differ_and_are_the_plan_s(planner: str, seed: int) -> None:
-    scene = scenarios.paper_room(0.18, seed)
+    scene = scenarios.paper_room(0.18, seed, layout="grid")
     result = plan(scene, planner, seed=seed, endpoints="sampled", **SMALL)
     assert result.success, result.reason
     assert result.reading["endpoints"] == "sampled"
@@ -66,7 +66,7 @@ def test_sampled_endpoints_lie_in_their_zones_differ_and_are_the_plan_s(planner:
 
 
 def test_sampled_endpoints_free_rule_puts_the_body_on_no_object() -> None:
-    scene = scenarios.paper_room(0.18, 4)
+    scene = scenarios.paper_room(0.18, 4, layout="grid")
     result = plan(scene, "mincol", seed=4, endpoints="sampled", start_goal="free", **SMALL)
     state = scene.initial_state()
     r = scene.robot
@@ -78,7 +78,7 @@ def test_sampled_endpoints_free_rule_puts_the_body_on_no_object() -> None:
 
 
 def test_a_fixed_endpoint_plan_starts_and_ends_at_the_scenario_s_poses() -> None:
-    scene = scenarios.paper_room(0.18, 2)
+    scene = scenarios.paper_room(0.18, 2, layout="grid")
     result = plan(scene, "mincol", seed=2, **SMALL)
     assert result.success
     assert (result.robot_path[0], result.robot_path[-1]) == (scene.start, scene.goal)
@@ -88,7 +88,7 @@ def test_a_fixed_endpoint_plan_starts_and_ends_at_the_scenario_s_poses() -> None
 
 
 def test_a_waypoints_footprint_is_the_body_at_the_path_s_own_poses() -> None:
-    scene = scenarios.paper_room(0.43, 1)
+    scene = scenarios.paper_room(0.43, 1, layout="grid")
     path = (scenarios.Pose(2.0, 5.0, 0.0), scenarios.Pose(9.0, 12.0, 1.0), scenarios.Pose(17.0, 30.0, 0.0))
     poses, fp = path_footprint(scene, path, waypoints=True)
     assert poses == list(path)

@@ -22,6 +22,7 @@ from namo_edu.model import ScenarioError, load_scenario, rectangle, save_scenari
 from namo_edu.physics import PhysicsSettings, PhysicsSettingsError, World
 from namo_edu.planners import plan
 from namo_edu.push_search import Budget, PushSearch, SearchSettings, free_travel
+from namo_edu.readings import DEFAULT
 from namo_edu.scenarios import GAP, PAPER_ROOM, ZONE, paper_room, sample_end_pose
 from namo_edu.trace import SearchTrace
 
@@ -201,7 +202,7 @@ def test_with_no_cap_and_a_region_rule_2_stops_the_push(open_room: Scenario) -> 
 
 
 def test_with_no_cap_every_push_ends_within_the_safety_limit() -> None:
-    scene = paper_room(0.37, 0)
+    scene = paper_room(0.37, 0, layout="grid")
     world = World(scene, PhysicsSettings(max_distance=None))
     x0, y0, x1, y1 = scene.room
     diagonal, pusher = math.hypot(x1 - x0, y1 - y0), 0.5 * math.hypot(1.0, 4.0)
@@ -268,7 +269,7 @@ def test_fig3_plan_under_stop_pushes_o13_where_it_touches_nothing() -> None:
 
 
 def test_grid_and_scatter_rooms_are_those_of_before_the_readings() -> None:
-    grid = paper_room(0.37, 3)
+    grid = paper_room(0.37, 3, layout="grid")
     assert [tuple(round(v, 9) for v in grid.obstacles[k].centroid) for k in (0, 9, 19)] == [
         (2.156372542, 3.8), (7.228531117, 19.0), (16.742222709, 34.2)]
     assert grid.start.as_list() == pytest.approx([1.9978628209105764, 15.195716419134397,
@@ -280,7 +281,8 @@ def test_grid_and_scatter_rooms_are_those_of_before_the_readings() -> None:
         (2.758266816, 7.67823467), (7.83429122, 13.868223826), (16.652484577, 33.404459145)]
     assert scatter.start.as_list() == pytest.approx([1.4495911696534773, 35.548333519592695,
                                                      1.5466253989045275])
-    assert paper_room(0.37, 3, jitter=None) == paper_room(0.37, 3, jitter=(0.5, 0.0)) == grid
+    assert paper_room(0.37, 3, jitter=None, layout="grid") == grid
+    assert paper_room(0.37, 3, jitter=(0.5, 0.0), layout="grid") == grid
 
 
 def _cell_offsets(scene: Scenario) -> np.ndarray:
@@ -310,16 +312,17 @@ def test_jittered_squares_stay_in_their_cells_offset_in_x_and_y(amplitude: float
     assert (np.abs(off[:, 1]) <= amplitude * slack_y + 1e-12).all()
     assert np.abs(off[:, 0]).max() > 0.5 * amplitude * slack_x  # really offset, in x …
     assert np.abs(off[:, 1]).max() > 0.5 * amplitude * slack_y  # … and in y (grid: y = 0)
-    assert np.abs(_cell_offsets(paper_room(0.37, 1))[:, 1]).max() < 1e-9
+    assert np.abs(_cell_offsets(paper_room(0.37, 1, layout="grid"))[:, 1]).max() < 1e-9
     polys = [shapely.Polygon(o.vertices) for o in scene.obstacles]
     assert all(a.distance(b) >= 2 * GAP - 1e-9 for k, a in enumerate(polys) for b in polys[k + 1:])
 
 
 def test_a_jitter_number_means_the_same_amplitude_in_x_and_y() -> None:
-    assert paper_room(0.37, 2, jitter=0.3) == paper_room(0.37, 2, jitter=(0.3, 0.3))
+    one = paper_room(0.37, 2, jitter=0.3, layout="grid")
+    assert one == paper_room(0.37, 2, jitter=(0.3, 0.3), layout="grid")
     assert paper_room(0.37, 2, layout="jittered") == paper_room(0.37, 2, layout="jittered", jitter=0.5)
     jittered = paper_room(0.37, 2, layout="jittered", jitter=(0.5, 0.0))
-    assert jittered.obstacles == paper_room(0.37, 2).obstacles  # the tuple form stays accepted
+    assert jittered.obstacles == paper_room(0.37, 2, layout="grid").obstacles  # the tuple form stays accepted
 
 
 @pytest.mark.parametrize(("kwargs", "field"), [
@@ -349,11 +352,11 @@ def _in_zone(q: Pose, zone: str) -> bool:
 
 
 def test_free_start_goal_is_the_rule_of_before_the_readings() -> None:
-    assert paper_room(0.37, 3, start_goal="free") == paper_room(0.37, 3)
+    assert paper_room(0.37, 3, start_goal="free", layout="grid") == paper_room(0.37, 3, layout="grid")
 
 
 def test_sample_end_pose_free_overlaps_nothing_and_lies_in_its_zone() -> None:
-    scene = paper_room(0.18, 0)  # free poses exist at 18 % (design §1)
+    scene = paper_room(0.18, 0, layout="grid")  # free poses exist at 18 % (design §1)
     state = scene.initial_state()
     objects = [shapely.Polygon(v) for v in scene.polygons(state)]
     room = shapely.box(*scene.room)
@@ -382,7 +385,7 @@ def test_sample_end_pose_keeps_clear_of_the_objects_where_the_state_puts_them() 
 
 
 def test_sample_end_pose_room_only_fits_the_body_in_the_room() -> None:
-    scene = paper_room(0.56, 0)
+    scene = paper_room(0.56, 0, layout="grid")
     state = scene.initial_state()
     objects = shapely.union_all([shapely.Polygon(v) for v in scene.polygons(state)])
     room = shapely.box(*scene.room)
@@ -398,7 +401,7 @@ def test_sample_end_pose_room_only_fits_the_body_in_the_room() -> None:
 
 
 def test_a_room_start_goal_room_has_the_same_objects() -> None:
-    free, room = paper_room(0.49, 1), paper_room(0.49, 1, start_goal="room")
+    free, room = paper_room(0.49, 1, layout="grid"), paper_room(0.49, 1, start_goal="room", layout="grid")
     assert room.obstacles == free.obstacles and room.name == free.name
     assert (room.start, room.goal) != (free.start, free.goal)
     assert _in_zone(room.start, "start") and _in_zone(room.goal, "goal")
@@ -506,7 +509,9 @@ def test_cli_scenario_jittered_room_writes_a_plain_scenario_file(tmp_path: Path)
     assert scenario_to_dict(load_scenario(out)) == scenario_to_dict(expected)
 
 
-def test_cli_scenario_defaults_are_the_rooms_of_before(tmp_path: Path) -> None:
+def test_cli_scenario_defaults_are_the_default_reading_s_rooms(tmp_path: Path) -> None:
     out = tmp_path / "room.json"
     assert main(["scenario", "--clutter", "37", "--seed", "3", "-o", str(out)]) == 0
-    assert scenario_to_dict(load_scenario(out)) == scenario_to_dict(paper_room(0.37, 3))
+    want = paper_room(0.37, 3, layout=DEFAULT.layout, start_goal=DEFAULT.start_goal)  # type: ignore[arg-type]
+    assert scenario_to_dict(load_scenario(out)) == scenario_to_dict(want)
+    assert want == paper_room(0.37, 3)

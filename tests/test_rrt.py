@@ -36,7 +36,7 @@ def assert_valid_path(path: tuple[Pose, ...], start: Pose, goal: Pose, collision
 def test_every_rrt_path_joins_start_to_goal_with_collision_free_edges(
     seed: int, clutter: float, scale: float
 ) -> None:
-    scene = scenarios.paper_room(clutter, seed % 50)
+    scene = scenarios.paper_room(clutter, seed % 50, layout="grid")
     col = checker_fn(scene, scale)
     rng = np.random.default_rng(seed)
     starts = [scene.start, scene.goal]
@@ -74,7 +74,7 @@ def test_start_in_collision_is_reported() -> None:
 
 
 def test_same_seed_same_path() -> None:
-    scene = scenarios.paper_room(0.18, 3)
+    scene = scenarios.paper_room(0.18, 3, layout="grid")
     col = checker_fn(scene, 0.7)
     kw = dict(collision_fn=col, bounds=scene.room, weight=2.25, max_iterations=3000, shortcut=30)
     a = plan_path(scene.start, scene.goal, rng=np.random.default_rng(7), **kw)  # type: ignore[arg-type]

@@ -25,7 +25,7 @@ def validated(result: PlanResult) -> bool:
 
 
 def test_rrt_baseline_plans_a_collision_free_path_at_18_percent() -> None:
-    scene = scenarios.paper_room(0.18, 0)
+    scene = scenarios.paper_room(0.18, 0, layout="grid")
     result = plan(scene, "rrt", 0, time_limit=20.0)
     assert result.success and not result.pushes
     assert result.robot_path[0] == scene.start and result.robot_path[-1] == scene.goal
@@ -37,14 +37,14 @@ def test_rrt_baseline_plans_a_collision_free_path_at_18_percent() -> None:
 def test_rrt_paths_survive_the_validators_denser_check(seed: int) -> None:
     # These rooms once gave paths whose edges, checked at the RRT's resolution, were free
     # while the body clipped an object between the checked poses.
-    scene = scenarios.paper_room(0.18, seed)
+    scene = scenarios.paper_room(0.18, seed, layout="grid")
     result = plan(scene, "rrt", seed, time_limit=60.0)
     assert result.success, result.reason
     assert validated(result)
 
 
 def test_rrt_baseline_fails_where_the_start_overlaps_objects() -> None:
-    scene = scenarios.paper_room(0.43, 0)  # no free start pose exists at 43 %
+    scene = scenarios.paper_room(0.43, 0, layout="grid")  # no free start pose exists at 43 %
     result = plan(scene, "rrt", 0, time_limit=5.0)
     assert (result.success, result.reason) == (False, "the start pose is in collision")
     assert plan_to_dict(result)["stats"]["reason"] == "the start pose is in collision"
@@ -58,7 +58,7 @@ ROOMS = [(0.18, 1, 8), (0.18, 6, 2), (0.37, 2, NO_PLAN), (0.37, 5, 4), (0.43, 3,
 
 @pytest.mark.parametrize(("clutter", "seed", "outcome"), ROOMS)
 def test_mincol_plans_pass_the_validator(clutter: float, seed: int, outcome: int | str) -> None:
-    scene = scenarios.paper_room(clutter, seed)
+    scene = scenarios.paper_room(clutter, seed, layout="grid")
     result = plan(scene, "mincol", seed, FAST)
     if isinstance(outcome, str):  # every candidate searched to depth 1, inside the budget
         assert (result.success, result.reason, result.pushes) == (False, outcome, ())
@@ -69,7 +69,7 @@ def test_mincol_plans_pass_the_validator(clutter: float, seed: int, outcome: int
 
 
 def test_mincol_shrinks_and_pushes_at_43_percent() -> None:
-    scene = scenarios.paper_room(0.43, 3)
+    scene = scenarios.paper_room(0.43, 3, layout="grid")
     result = plan(scene, "mincol", 3, FAST)
     assert result.success, result.reason
     assert result.pushes, "at 43 % the full-size path cannot be free"
@@ -80,7 +80,7 @@ def test_mincol_shrinks_and_pushes_at_43_percent() -> None:
 
 
 def test_mincol_same_seed_same_plan_and_trace() -> None:
-    scene = scenarios.paper_room(0.43, 3)
+    scene = scenarios.paper_room(0.43, 3, layout="grid")
     a, b = plan(scene, "mincol", 3, FAST), plan(scene, "mincol", 3, FAST)
 
 

@@ -230,16 +230,16 @@ def test_different_seeds_different_scenarios(layout: str) -> None:
 
 
 def test_no_jitter_no_rotation_same_squares_for_every_seed() -> None:
-    a = paper_room(0.37, 0, jitter=(0.0, 0.0))
-    b = paper_room(0.37, 1, jitter=(0.0, 0.0))
+    a = paper_room(0.37, 0, jitter=(0.0, 0.0), layout="grid")
+    b = paper_room(0.37, 1, jitter=(0.0, 0.0), layout="grid")
     assert a.obstacles == b.obstacles  # nothing random left in the squares ...
     assert (a.start, a.goal) != (b.start, b.goal)  # ... but start and goal still are
 
 
 def test_names() -> None:
-    assert paper_room(0.37, 4).name == "paper_room-grid-c37-s4"
+    assert paper_room(0.37, 4, layout="grid").name == "paper_room-grid-c37-s4"
     assert paper_room(0.43, 2, layout="scatter").name == "paper_room-scatter-c43-s2"
-    assert paper_room(0.43, 2, name="mine").name == "mine"
+    assert paper_room(0.43, 2, name="mine", layout="grid").name == "mine"
 
 
 # ---------------------------------------------------------------------------- grid layout
@@ -413,8 +413,8 @@ def test_bad_input_names_the_field(kwargs: dict, field: str) -> None:
 
 
 def test_edge_values_are_accepted() -> None:
-    assert len(paper_room(0.6, 0).obstacles) == 20  # the documented maximum
-    assert len(paper_room(0.37, 0, jitter=(0.0, 1.0), rotation=math.pi).obstacles) == 20
+    assert len(paper_room(0.6, 0, layout="grid").obstacles) == 20  # the documented maximum
+    assert len(paper_room(0.37, 0, jitter=(0.0, 1.0), rotation=math.pi, layout="grid").obstacles) == 20
 
 
 # ---------------------------------------------------------------------------- teaching scenes
