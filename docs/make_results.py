@@ -5,7 +5,7 @@ switches):
 
 ```bash
 namo-edu readings -o docs/results/readings --jobs 2 --rrt-time-limit 10    # every reading, 10 a level
-namo-edu table --trials 50 --jobs 2 --rrt-time-limit 10 -o docs/results/readings  # the default, 50
+namo-edu table --trials 50 --jobs 2 --rrt-time-limit 2 -o docs/results/readings50  # the default, 50
 ```
 
 This script only reads them — plus, for the evidence of ``readings.md``, it replans the ten
@@ -30,8 +30,10 @@ from namo_edu.viz import plan_footprint
 
 HERE = Path(__file__).resolve().parent
 RUN = HERE / "results" / "readings"
+RUN50 = HERE / "results" / "readings50"
 PLANNERS = ("rrt", "straight", "mincol")
 RRT_LIMIT = 10.0
+RRT_LIMIT_50 = 2.0
 
 
 def rows_of(reading: Reading, n_trials: int, saved: dict[Any, dict[str, Any]]) -> list[dict[str, Any]]:
@@ -98,7 +100,12 @@ def main() -> None:
     if chosen != DEFAULT.name:
         raise SystemExit(f"the declared rule picks {chosen}, but readings.DEFAULT is {DEFAULT.name}: set it")
     rows10 = results[DEFAULT.name]
-    rows50 = rows_of(DEFAULT, 50, saved)
+    saved50 = {ex.row_key(r): r for r in ex.load_rows(RUN50)}
+    rows50 = rows_of(DEFAULT, 50, saved50)
+    slow = [r for r in rows10 if r["planner"] == "rrt" and r["success"] and r["time_s"] > RRT_LIMIT_50]
+    if slow:
+        raise SystemExit(f"{len(slow)} baseline successes took more than {RRT_LIMIT_50} s: the lowered limit "
+                         "of the 50-per-level run would change them")
     ex.write_report(rows10, RUN / "default10")
     ex.write_report(rows50, RUN / "default50")
     table10 = (RUN / "default10" / ex.TABLE_MD).read_text(encoding="utf-8").split("\n", 1)[1].lstrip()
@@ -121,7 +128,9 @@ def main() -> None:
     results_page = RESULTS.format(
         default=DEFAULT.name, switches=reading_text(DEFAULT.changes()) or "none",
         all_switches=reading_text(DEFAULT.as_dict()), table10=table10, table50=table50, state50=state50,
-        n50=len(rows50), rrt_limit=RRT_LIMIT, rrt_out10=rrt_limit_md(rows10),
+        n50=len(rows50), rrt_limit=RRT_LIMIT, rrt_out10=rrt_limit_md(rows10), rrt_limit50=RRT_LIMIT_50,
+        rrt_out50=rrt_limit_md(rows50),
+        rrt_max10=max((r["time_s"] for r in rows10 if r["planner"] == "rrt" and r["success"]), default=0.0),
         time10=sum(float(r["time_s"]) for r in rows10) / 60,
         time50=sum(float(r["time_s"]) for r in rows50) / 60,
         original=ORIGINAL.name, findings="\n".join(f"* {f}" for f in facts),
@@ -181,7 +190,7 @@ choices: {switches}). Why this reading, and Table I under every other one:
 
 ```bash
 namo-edu readings -o docs/results/readings --jobs 2 --rrt-time-limit 10
-namo-edu table --trials 50 --jobs 2 --rrt-time-limit 10 -o docs/results/readings
+namo-edu table --trials 50 --jobs 2 --rrt-time-limit 2 --layout scatter -o docs/results/readings50
 python docs/make_results.py
 ```
 
@@ -206,11 +215,15 @@ python docs/make_results.py
 ## How these runs were made, and what differs from the paper
 
 * **The baseline's time limit.** A failing RRT-Connect trial costs its whole limit, so the
-  sweeps give the baseline {rrt_limit:g} s instead of 120 s. Rows that ran out of it, 10
-  trials per level: {rrt_out10}. In the other failing rows the start or goal pose itself is
-  in collision, which no time limit changes. A check at 120 s of the one 18 % grid room
-  that ran out (seed 1): RRT-Connect finds its path after 48 s, so with 120 s the original
-  reading's baseline would read 10/10 at 18 %, not 9/10.
+  sweeps give the baseline {rrt_limit:g} s instead of 120 s, and the 50-per-level run of
+  the default {rrt_limit50:g} s: at 10 per level the default's slowest baseline success took
+  {rrt_max10:.2f} s. Rows that ran out of the limit, per clutter level: {rrt_out10} (10
+  per level); {rrt_out50} (50 per level). In the other failing rows the start or goal pose
+  itself is in collision, which no time limit changes. A check at 120 s of the one 18 %
+  grid room of the original reading that ran out of 10 s (seed 1): RRT-Connect finds its
+  path after 48 s there, so with 120 s the original reading's baseline would read 10/10 at
+  18 %, not 9/10. The 50-per-level folder starts from the 10-per-level rows of the push
+  planners (the baseline's limit does not touch them); its baseline rows are its own.
 * **Planner time.** The 10-trials-per-level table above adds up to {time10:.1f} minutes of
   planner time, the 50-per-level one to {time50:.1f} minutes, measured while the sweep kept
   both cores busy.
