@@ -726,8 +726,10 @@ def _write_gif(scene: Scenario, start: WorldState, outcome: PushOutcome, out: Pa
 def cmd_demo(args: argparse.Namespace) -> int:
     """Paper room at 37 % clutter: clear one object off a straight path with one push.
 
-    Tries the 24 push directions of each object on a straight path along x through the
-    middle row, and draws the first push that clears one (``demo.png``, ``demo.gif``).
+    The room is laid out as an aligned grid (the ``grid`` layout of the package's original
+    reading, design §1.1), whose rows a straight path can run along. Tries the 24 push
+    directions of each object on a straight path along x through the middle row, and draws
+    the first push that clears one (``demo.png``, ``demo.gif``).
 
     Parameters
     ----------
@@ -752,7 +754,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     folder = Path(args.output)
     if not folder.is_dir():
         raise UsageError(str(folder), "-o", "folder does not exist")
-    scene = scenarios.paper_room(0.37, args.seed)
+    scene = scenarios.paper_room(0.37, args.seed, layout="grid")
     start = scene.initial_state()
     x0, y0, x1, y1 = scene.room
     # A straight path along x through the middle row of squares (design §1: x is travel).
