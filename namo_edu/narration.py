@@ -5,6 +5,12 @@ cursor (an event index); nothing imports matplotlib, ipywidgets or pymunk. The e
 in :mod:`namo_edu.widgets` show these texts beside the pictures of :mod:`namo_edu.views`,
 and the same sentences are the alt text of every exported step.
 
+The last section holds what the notebooks' worked answers count from a run:
+:func:`subgoal_searches` (each sub-goal's search in each footprint sample),
+:func:`push_tally` (how a set of pushes ended) and :func:`against_walls` (which objects a
+push left against a wall or a fixed object: what stopped a rule (1) push need not be its
+blocking object).
+
 The words are the paper's: footprint, sub-goal, Level 1 / Level 2, blocking object,
 shrink step, IDBFS depth (Sec. IV).
 
@@ -22,10 +28,12 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from .model import Scenario, WorldState
 from .trace import SearchTrace, TraceEvent, TraceNode
 
 #: Timeline markers: event kind → (label, symbol). A ``level`` marker is only shown when
@@ -409,8 +417,16 @@ def _push_sentence(trace: SearchTrace, node: TraceNode, step: int) -> str:
         return (f"{what} moved it out of {node.goal}'s way after {dist} (termination rule 2). "
                 f"Next: retry {node.goal} from here{cached}.")
     if node.status == "blocked":
-        who = blocker_words(node.blocking)
-        s = f"{what} stopped after {dist} (termination rule 1): it ran into {who}{cached}."
+        # The blocking object is the first movable object the pushed one touched (design
+        # §1.1); what ended the push by rule (1) may be a wall or a fixed object further along.
+        if node.blocking is None:
+            who = "no blocking object was reported"
+        elif node.blocking == "wall":
+            who = (f"{node.object} touched no other movable object first, so the blocking object "
+                   f"is {blocker_words(node.blocking)}")
+        else:
+            who = f"the blocking object is {node.blocking}, the first object {node.object} touched"
+        s = f"{what} stopped after {dist} ({_rule1_words(trace, node.object)}); {who}{cached}."
         if _queued_under(trace, node.id):
             s += (f" Level {node.level + 1}: back at the state before Level {node.level}, "
                   f"move {node.blocking} out of {node.object}'s way, then retry {node.object}.")
@@ -421,6 +437,14 @@ def _push_sentence(trace: SearchTrace, node: TraceNode, step: int) -> str:
         return f"{what} reached the {dist} cap without leaving its region (rule 3){cached}."
     return (f"{what} left its region after {dist} but did not lower the count ({counts}): "
             f"not a solution{cached}.")
+
+
+def _rule1_words(trace: SearchTrace, obj: str | None) -> str:
+    """Termination rule (1) as the trace's contact reading has it (design §1.1)."""
+    if trace.reading.get("contact") == "stop":
+        return (f"termination rule 1, contact reading stop: an object hit a wall or an object "
+                f"that cannot be pushed, or {obj} touched another object")
+    return "termination rule 1: an object hit a wall or an object that cannot be pushed"
 
 
 def _queued_under(trace: SearchTrace, node_id: int) -> bool:
@@ -581,8 +605,209 @@ def timeline(trace: SearchTrace) -> list[Marker]:
     return out
 
 
+# ---------------------------------------------------------------------------- worked answers
+# Small pure functions the notebooks' hidden answer cells call: what a run did, counted from
+# its trace (and, for ``against_walls``, from a state), so that no notebook defines code.
+
+
+@dataclass(frozen=True, slots=True)
+class SubgoalSearch:
+    """One sub-goal's search in one footprint sample (or candidate path) of a trace.
+
+    Attributes
+    ----------
+    depth : int
+        The IDBFS depth of the round (Sec. IV-C).
+    sample : int
+        The footprint sample (``straight``) or candidate path (``mincol``) searched.
+    subgoal : str
+        The sub-goal object.
+    start, end : int
+        Event indices: its ``subgoal`` event, and the event that ended it (``solved``,
+        ``subgoal_failed``, or the last one before the search moved on).
+    outcome : str
+        ``"solved"``, ``"failed"`` (no plan within the depth limit), or ``"stopped"`` (the
+        run ended it otherwise, e.g. at the time limit).
+    nodes : tuple of TraceNode
+        Its pushes (every level), in the order they were simulated.
+    skipped : tuple of (str, float)
+        The push directions left out without a simulation (object, angle in rad): the
+        object cannot leave its region that way.
+    in_plan : bool
+        True when it belongs to the footprint sample whose search gave the plan.
+    """
+
+    depth: int
+    sample: int
+    subgoal: str
+    start: int
+    end: int
+    outcome: str
+    nodes: tuple[TraceNode, ...]
+    skipped: tuple[tuple[str, float], ...]
+    in_plan: bool
+
+
+def subgoal_searches(trace: SearchTrace) -> list[SubgoalSearch]:
+    """Every sub-goal search of a push planner's trace, in the order they ran.
+
+    Parameters
+    ----------
+    trace
+        A ``straight`` or ``mincol`` trace.
+
+    Returns
+    -------
+    list of SubgoalSearch
+
+    Examples
+    --------
+    >>> from namo_edu.scenarios import fig4_scene
+    >>> from namo_edu.planners import plan
+    >>> found = subgoal_searches(plan(fig4_scene(), "straight", seed=0).trace)
+    >>> [(s.depth, s.sample, s.subgoal, s.outcome, s.in_plan) for s in found]
+    [(1, 10, 'o13', 'failed', False), (1, 17, 'o13', 'failed', False), (2, 3, 'o13', 'solved', True)]
+    """
+    out: list[SubgoalSearch] = []
+    depth = sample = 0
+    current: tuple[str, int] | None = None  # the open search: (sub-goal, its first event)
+    nodes: list[TraceNode] = []
+    skipped: list[tuple[str, float]] = []
+    for k, ev in enumerate(trace.events):
+        d = ev.data
+        moves_on = ev.kind in ("depth", "placement", "shrink", "plan", "subgoal")
+        if current is not None and (moves_on or ev.kind in ("solved", "subgoal_failed")):
+            outcome = "stopped" if moves_on else ("solved" if ev.kind == "solved" else "failed")
+            out.append(SubgoalSearch(depth, sample, current[0], current[1], k - 1 if moves_on else k,
+                                     outcome, tuple(nodes), tuple(skipped), False))
+            current = None
+        if ev.kind == "depth":
+            depth = int(d["depth"])
+        elif ev.kind == "placement":
+            sample = int(d["index"])
+        elif ev.kind == "plan" and d.get("success"):
+            out = [dataclasses.replace(s, in_plan=True) if (s.depth, s.sample) == (depth, sample) else s
+                   for s in out]
+        elif ev.kind == "subgoal":
+            current, nodes, skipped = (str(d["object"]), k), [], []
+        elif current is not None and ev.kind == "push":
+            nodes.append(trace.nodes[int(d["node"])])
+        elif current is not None and ev.kind == "pruned" and "angle" in d:
+            skipped.append((str(d["object"]), float(d["angle"])))
+    if current is not None:
+        out.append(SubgoalSearch(depth, sample, current[0], current[1], len(trace.events) - 1, "stopped",
+                                 tuple(nodes), tuple(skipped), False))
+    return out
+
+
+#: The order :func:`push_tally` lists outcomes in.
+_TALLY_ORDER = ("solved", "subgoal", "blocked", "capped", "failed", "infeasible")
+
+
+def push_tally(nodes: Sequence[TraceNode], *, listed: int = 4) -> str:
+    """How a set of pushes ended, counted per outcome, e.g. ``"2 blocked: 30° (blocking object o14), …"``.
+
+    Parameters
+    ----------
+    nodes
+        Push nodes (roots are left out).
+    listed
+        An outcome with at most this many pushes lists their angles (and, for a blocked
+        push, its blocking object); more are only counted.
+
+    Returns
+    -------
+    str
+        The groups in the order solved, moved out of the way, blocked, distance cap, not
+        enough, infeasible, separated by ``"; "``; ``"no push"`` when there is none.
+
+    Examples
+    --------
+    >>> from namo_edu.scenarios import fig4_scene
+    >>> from namo_edu.planners import plan
+    >>> first = subgoal_searches(plan(fig4_scene(), "straight", seed=0).trace)[0]
+    >>> push_tally(first.nodes)
+    '2 blocked: 90° (blocking object o14), 180° (blocking object: a wall or a fixed object); 21 infeasible'
+    """
+    groups: dict[str, list[TraceNode]] = {}
+    for n in nodes:
+        if n.status != "root":
+            groups.setdefault(outcome_of(n), []).append(n)
+    parts = []
+    for key in _TALLY_ORDER:
+        ns = groups.get(key, [])
+        if not ns:
+            continue
+        text = f"{len(ns)} {OUTCOMES[key][0]}"
+        if len(ns) <= listed:
+            text += ": " + ", ".join(_tally_item(n, key) for n in ns)
+        parts.append(text)
+    return "; ".join(parts) or "no push"
+
+
+def _tally_item(n: TraceNode, key: str) -> str:
+    item = f"{deg(n.angle)}"
+    if key == "blocked" and n.blocking == "wall":
+        item += f" (blocking object: {blocker_words(n.blocking)})"
+    elif key == "blocked" and n.blocking:
+        item += f" (blocking object {n.blocking})"
+    return item
+
+
+def against_walls(scenario: Scenario, state: WorldState, names: Sequence[str] | None = None, *,
+                  tol: float = 0.05) -> tuple[str, ...]:
+    """The movable objects that rest against a wall or a fixed object (within ``tol``).
+
+    A push stopped by termination rule (1) leaves some object of its chain there; it need
+    not be the blocking object (the first object the pushed one touched).
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    state
+        The object poses, e.g. the state after a push.
+    names
+        The objects to check (e.g. a push's ``moved``); all movable objects if None.
+    tol
+        How close (cm) counts as touching: the physics leaves resting contacts a little
+        apart or a little overlapping.
+
+    Returns
+    -------
+    tuple of str
+        In the scenario's order.
+
+    Examples
+    --------
+    >>> from namo_edu.scenarios import fig4_scene
+    >>> scene = fig4_scene()
+    >>> against_walls(scene, scene.initial_state())  # o14 stands 0.1 cm below the ceiling
+    ()
+    >>> against_walls(scene, scene.initial_state(), tol=0.15)
+    ('o14',)
+    """
+    import shapely
+
+    polys = scenario.polygons(state)
+    x0, y0, x1, y1 = scenario.room
+    fixed = [shapely.Polygon(p) for o, p in zip(scenario.obstacles, polys, strict=True) if not o.movable]
+    wanted = set(scenario.names if names is None else names)
+    out = []
+    for o, p in zip(scenario.obstacles, polys, strict=True):
+        if not o.movable or o.name not in wanted:
+            continue
+        gap = min(min(x - x0, x1 - x, y - y0, y1 - y) for x, y in p)
+        body = shapely.Polygon(p)
+        if gap <= tol or any(body.distance(f) <= tol for f in fixed):
+            out.append(o.name)
+    return tuple(out)
+
+
 __all__ = [
     "MARKERS",
+    "SubgoalSearch",
+    "against_walls",
     "blocker_words",
     "OUTCOMES",
     "Marker",
@@ -594,8 +819,10 @@ __all__ = [
     "narrate",
     "node_label",
     "outcome_of",
+    "push_tally",
     "queue_items",
     "step_info",
+    "subgoal_searches",
     "task_state",
     "timeline",
 ]

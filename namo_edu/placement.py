@@ -390,3 +390,39 @@ def sample_placements(
         names = overlapping(scenario, state, straight_path(center, angle, scenario.path))
         out.append(Placement(center, angle, float(cost[k]), names))
     return out
+
+
+def free_share(maps: OverlapMaps) -> float:
+    """The chance that one placement drawn by :func:`sample_placements` overlaps nothing.
+
+    A valid placement is drawn uniformly and accepted with probability ``1 − C/C_max``; one
+    that overlaps nothing (C = 0, on the grid) is always accepted. So an accepted draw is
+    free with probability p = (free placements) / Σ (1 − C/C_max) over the valid ones, and
+    S samples miss every free placement with probability at most (1 − p)^S (a little less:
+    the samples are distinct).
+
+    Parameters
+    ----------
+    maps
+        From :func:`overlap_maps`.
+
+    Returns
+    -------
+    float
+        In [0, 1]; 0 when no placement is valid or none is free.
+
+    Examples
+    --------
+    >>> from namo_edu import scenarios
+    >>> maps = overlap_maps(scenarios.fig3_scene(), angles=np.array([0.0]))
+    >>> free_share(maps)
+    0.0
+    """
+    cost = maps.overlap[maps.valid]
+    if cost.size == 0:
+        return 0.0
+    c_max = float(cost.max())
+    accept = np.ones_like(cost) if c_max <= 0 else 1.0 - cost / c_max
+    if not (accept > 0).any():
+        accept = np.ones_like(cost)
+    return float(accept[cost <= 1e-9].sum() / accept.sum())

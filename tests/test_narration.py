@@ -16,6 +16,7 @@ from namo_edu import narration as nar
 from namo_edu.trace import SearchTrace, TraceEvent, TraceNode
 
 FIG4_HEADER = "IDBFS depth 2 · sample 3 · sub-goal o13"
+RULE1 = "termination rule 1: an object hit a wall or an object that cannot be pushed"
 
 
 def labels(trace: SearchTrace, step: int) -> list[str]:
@@ -112,17 +113,20 @@ def test_step_info_outside_the_trace_is_an_index_error(fig4: SearchTrace) -> Non
     (47, "o13 at 0° skipped: it cannot leave its region in this direction."),
     (48, "Pushing o13 at 15° is infeasible: the pusher cannot be placed behind it."),
     # The blocked push at IDBFS depth 1: Level 2 is not allowed.
-    (53, "Pushing o13 at 90° stopped after 0.5 cm (termination rule 1): it ran into o14. "
-         "Level 2 is beyond IDBFS depth 1."),
+    # The blocking object is the first object o13 touched; the sentence does not say it
+    # caused the stop (o14 hit the ceiling, an object further along the chain could have).
+    (53, f"Pushing o13 at 90° stopped after 0.5 cm ({RULE1}); the blocking object is o14, the first "
+         "object o13 touched. Level 2 is beyond IDBFS depth 1."),
     (54, "Blocking object: o14 blocked o13 (node n6)."),
-    (60, "Pushing o13 at 180° stopped after 0.3 cm (termination rule 1): it ran into a wall or a "
-         "fixed object."),
+    (60, f"Pushing o13 at 180° stopped after 0.3 cm ({RULE1}); o13 touched no other movable object "
+         "first, so the blocking object is a wall or a fixed object."),
     (61, "Blocking object: wall blocked o13 (node n12)."),
     (73, "Sub-goal o13 has no plan within Level 1: this footprint sample is given up."),
     (122, "IDBFS depth 2: fresh footprint samples, each searched with Level 1 … Level 2."),
     # The same push at IDBFS depth 2: Level 2 follows.
-    (140, "Pushing o13 at 90° stopped after 0.5 cm (termination rule 1): it ran into o14. Level 2: "
-          "back at the state before Level 1, move o14 out of o13's way, then retry o13."),
+    (140, f"Pushing o13 at 90° stopped after 0.5 cm ({RULE1}); the blocking object is o14, the first "
+          "object o13 touched. Level 2: back at the state before Level 1, move o14 out of o13's way, "
+          "then retry o13."),
     (141, "Blocking object: o14 blocked o13 (node n53)."),
     (142, "Queued: push o14, which blocked o13 at n53 (Level 2)."),
     (160, "Expanding n53: try every push direction of o14 (Level 2)."),
@@ -144,8 +148,8 @@ def test_fig4_narration(fig4: SearchTrace, step: int, text: str) -> None:
 
 @pytest.mark.parametrize(("step", "text"), [
     (23, "Sub-goal: clear o13 off the footprint (objects on it: o11, o13, o14)."),
-    (29, "Pushing o13 at 30° stopped after 1.5 cm (termination rule 1): it ran into o14. "
-         "Level 2 is beyond IDBFS depth 1."),
+    (29, f"Pushing o13 at 30° stopped after 1.5 cm ({RULE1}); the blocking object is o14, the first "
+         "object o13 touched. Level 2 is beyond IDBFS depth 1."),
     (50, "Sub-goal o13 solved with 1 push(es): o13 at 195°."),
     (87, "Sub-goal o14 has no plan within Level 1: this footprint sample is given up."),
     (165, "Pushing o13 at 60° cleared it off the footprint after 2.5 cm (termination rule 2): "
@@ -171,6 +175,21 @@ def test_fig3_narration(fig3: SearchTrace, step: int, text: str) -> None:
 ])
 def test_mincol_narration(mincol: SearchTrace, step: int, text: str) -> None:
     assert nar.narrate(mincol, step) == text
+
+
+def test_under_the_contact_reading_stop_rule_1_also_names_the_touch(fig4: SearchTrace) -> None:
+    stop = dataclasses.replace(fig4, reading={**fig4.reading, "contact": "stop"})
+    assert nar.narrate(stop, 53) == (
+        "Pushing o13 at 90° stopped after 0.5 cm (termination rule 1, contact reading stop: an object "
+        "hit a wall or an object that cannot be pushed, or o13 touched another object); the blocking "
+        "object is o14, the first object o13 touched. Level 2 is beyond IDBFS depth 1.")
+
+
+def test_a_blocked_push_with_no_blocking_object_says_so(fig4: SearchTrace) -> None:
+    nodes = list(fig4.nodes)
+    nodes[6] = dataclasses.replace(nodes[6], blocking=None)
+    text = nar.narrate(dataclasses.replace(fig4, nodes=nodes), 53)
+    assert "; no blocking object was reported." in text
 
 
 # ---------------------------------------------------------------------------- step_info fields
@@ -385,3 +404,62 @@ def test_a_reloaded_trace_says_the_same(fig4: SearchTrace, tmp_path: Path) -> No
     for k in range(len(fig4)):
         assert nar.step_info(loaded, k) == nar.step_info(fig4, k), k
     assert nar.timeline(loaded) == nar.timeline(fig4)
+
+
+# ---------------------------------------------------------------------------- worked answers
+
+
+def test_subgoal_searches_of_fig4(fig4: SearchTrace) -> None:
+    found = nar.subgoal_searches(fig4)
+    assert [(s.depth, s.sample, s.subgoal, s.start, s.end, s.outcome, s.in_plan) for s in found] == [
+        (1, 10, "o13", 43, 73, "failed", False),
+        (1, 17, "o13", 87, 117, "failed", False),
+        (2, 3, "o13", 130, 196, "solved", True),
+    ]
+    first, last = found[0], found[-1]
+    assert [n.id for n in first.nodes][:2] == [1, 2] and len(first.nodes) == 23
+    assert [(o, nar.deg(a)) for o, a in first.skipped] == [("o13", "0°")]
+    assert [(n.object, nar.deg(n.angle), n.result) for n in last.nodes if n.result != "failed"] == [
+        ("o14", "0°", "subgoal"), ("o14", "180°", "subgoal"), ("o13", "90°", "solved")]
+
+
+def test_subgoal_searches_of_fig3(fig3: SearchTrace) -> None:
+    found = nar.subgoal_searches(fig3)
+    assert [(s.sample, s.subgoal, s.outcome, s.in_plan) for s in found] == [
+        (0, "o13", "solved", False), (0, "o14", "failed", False),
+        (1, "o13", "solved", False), (1, "o14", "failed", False),
+        (2, "o13", "solved", True), (2, "o11", "solved", True),
+    ]
+    assert found[4].end == 167 and fig3.events[167].kind == "solved"
+
+
+def test_subgoal_searches_of_a_failed_mincol_run(mincol: SearchTrace) -> None:
+    found = nar.subgoal_searches(mincol)
+    assert found and not any(s.in_plan for s in found)
+    assert {s.outcome for s in found} <= {"solved", "failed"}
+    assert all(s.depth == 1 for s in found)
+
+
+def test_push_tally(fig4: SearchTrace, fig3: SearchTrace) -> None:
+    fig4_found, fig3_found = nar.subgoal_searches(fig4), nar.subgoal_searches(fig3)
+    assert nar.push_tally(fig4_found[0].nodes) == (
+        "2 blocked: 90° (blocking object o14), 180° (blocking object: a wall or a fixed object); "
+        "21 infeasible")
+    level2 = [n for n in fig4_found[-1].nodes if n.level == 2 and n.object == "o14"]
+    assert nar.push_tally(level2) == "2 moved out of the way: 0°, 180°; 22 infeasible"
+    before = [n for n in fig3_found[4].nodes if n.result != "solved"]
+    assert nar.push_tally(before) == "2 blocked: 30° (blocking object o14), 45° (blocking object o14)"
+    assert nar.push_tally(fig3_found[4].nodes, listed=1) == "1 sub-goal solved: 60°; 2 blocked"
+    assert nar.push_tally(()) == "no push"
+    assert nar.push_tally([fig4.nodes[0]]) == "no push"  # a root is not a push
+
+
+def test_against_walls_names_the_end_of_the_chain_not_the_blocking_object(fig4: SearchTrace) -> None:
+    n6 = fig4.nodes[6]  # o13 at 90°: the blocking object o14 ends under the ceiling
+    scene = fig4.scene
+    assert scene is not None
+    assert (n6.blocking, n6.moved) == ("o14", ("o13", "o14"))
+    assert nar.against_walls(scene, fig4.states[n6.after], n6.moved) == ("o14",)
+    assert nar.against_walls(scene, fig4.states[n6.after], ["o13"]) == ()
+    assert nar.against_walls(scene, fig4.states[0], tol=0.15) == ("o14",)  # 0.1 cm below it
+    assert nar.against_walls(scene, fig4.states[0], tol=0.0) == ()

@@ -20,6 +20,7 @@ from namo_edu.placement import (
     OverlapMaps,
     Placement,
     candidate_angles,
+    free_share,
     overlap_maps,
     sample_placements,
 )
@@ -307,6 +308,32 @@ def test_acceptance_favours_low_overlap(scatter: Scenario, scatter_maps: Overlap
     assert drawn.mean() < cost.mean() - 0.5
     sd = float(np.sqrt((weight * (cost - expected) ** 2).sum() / weight.sum()))
     assert abs(drawn.mean() - expected) < 5 * sd / math.sqrt(drawn.size)
+
+
+def _maps(overlap: list[list[float]], valid: list[list[bool]]) -> OverlapMaps:
+    one = np.zeros((1, 1))
+    return OverlapMaps(one, np.array([0.0]), [one], np.array([overlap], dtype=float), np.array([valid]),
+                       np.arange(len(overlap[0]), dtype=float), np.arange(len(overlap), dtype=float), 1.0)
+
+
+def test_free_share_by_hand() -> None:
+    """Accept 1 − C/C_max: overlaps 0, 1, 2 are accepted with 1, 1/2, 0; a draw is free 2/3 of the time."""
+    assert free_share(_maps([[0.0, 1.0, 2.0]], [[True, True, True]])) == pytest.approx(2 / 3)
+    assert free_share(_maps([[0.0, 1.0, 2.0]], [[False, True, True]])) == 0.0  # the free one is invalid
+    assert free_share(_maps([[0.0, 0.0]], [[True, True]])) == 1.0
+    assert free_share(_maps([[0.0]], [[False]])) == 0.0
+
+
+def test_free_share_is_the_share_of_free_samples() -> None:
+    """In the grid room, where many placements are free, the drawn samples agree with it."""
+    scene = scenarios.paper_room(0.37, 0)
+    maps = overlap_maps(scene)
+    p = free_share(maps)
+    assert 0.0 < p < 1.0
+    drawn = [q.overlap <= 1e-9 for seed in range(2)
+             for q in sample_placements(scene, scene.initial_state(), 300, np.random.default_rng(seed),
+                                        maps=maps)]
+    assert abs(np.mean(drawn) - p) < 5 * math.sqrt(p * (1 - p) / len(drawn))
 
 
 def test_grid_room_has_a_free_path_and_plans_without_pushing() -> None:

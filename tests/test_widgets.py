@@ -110,6 +110,7 @@ def test_the_speed_sets_the_play_interval(tree: SearchTreeExplorer) -> None:
     assert tree.cursor == 0 and not tree.play.playing  # changing the speed does not play
 
 
+RULE1 = "termination rule 1: an object hit a wall or an object that cannot be pushed"
 Q_L2 = '<b>queue</b> (front first): <span class="namo-chip namo-front">o14 after n53 (L2)</span>'
 Q_RETRIES = ('<b>queue</b> (front first): <span class="namo-chip namo-front">o13 after n69 (L2)</span>'
              '<span class="namo-chip">o13 after n81 (L2)</span>')
@@ -119,13 +120,14 @@ EMPTY = "<b>queue:</b> empty"
 
 @pytest.mark.parametrize(("step", "header", "narration", "queue", "node"), [
     (53, "IDBFS depth 1 · sample 10 · sub-goal o13 · Level 1 · step 54/198",
-     "Pushing o13 at 90° stopped after 0.5 cm (termination rule 1): it ran into o14. "
-     "Level 2 is beyond IDBFS depth 1.", EMPTY, 6),
+     f"Pushing o13 at 90° stopped after 0.5 cm ({RULE1}); the blocking object is o14, the first "
+     "object o13 touched. Level 2 is beyond IDBFS depth 1.", EMPTY, 6),
     (54, "IDBFS depth 1 · sample 10 · sub-goal o13 · Level 1 · step 55/198",
      "Blocking object: o14 blocked o13 (node n6).", EMPTY, 6),
     (140, f"{FIG4_D2} · Level 1 · step 141/198",
-     "Pushing o13 at 90° stopped after 0.5 cm (termination rule 1): it ran into o14. Level 2: back at "
-     "the state before Level 1, move o14 out of o13's way, then retry o13.", EMPTY, 53),
+     f"Pushing o13 at 90° stopped after 0.5 cm ({RULE1}); the blocking object is o14, the first "
+     "object o13 touched. Level 2: back at the state before Level 1, move o14 out of o13's way, "
+     "then retry o13.", EMPTY, 53),
     (142, f"{FIG4_D2} · Level 1 · step 143/198",
      "Queued: push o14, which blocked o13 at n53 (Level 2).", Q_L2, 53),
     (162, f"{FIG4_D2} · Level 2 · step 163/198",
@@ -218,6 +220,10 @@ def test_search_events_only(fig4: SearchTrace) -> None:
         (99, "▲"), (134, "✓"), (135, "★")]
     kinds = [fig4.events[k].kind for k in ex.steps_]
     assert kinds.count("placement") == 3 and "pruned" in kinds  # pruned directions stay
+    assert [ex.step_of(k) for k in (0, 21, 140, 196)] == [0, 1, 78, 134]
+    assert all(ex.event_index(ex.step_of(k)) == k for k in ex.steps_)
+    with pytest.raises(ValueError, match="event: 1 is not one of this explorer's steps"):
+        ex.step_of(1)  # an unsearched footprint sample
 
 
 def test_events_must_be_all_or_search(fig4: SearchTrace) -> None:
@@ -488,6 +494,7 @@ def test_placement_on_a_straight_trace(fig4: SearchTrace) -> None:
                                        "one of them the plan's.")
     x, y, overlap = ex.best(13)
     assert (round(x, 1), round(y, 1), round(overlap, 1)) == (8.9, 1.5, 2.6)
+    assert ex.free(13) == 0 and ex.free(ex.angle_index(0.0)) == 0
     ex.first_btn.click()
     assert ex.header.value == "angle 330° · step 1/31" and ex.best(0) is None
     assert ex.narration.value == ("At 330° the straight path cannot join the start and goal zones: "
@@ -504,6 +511,8 @@ def test_placement_on_a_bare_scenario() -> None:
     assert (round(x, 1), round(y, 1), round(overlap, 1)) == (8.9, 2.1, 1.2)
     assert "The least overlap is 1.2 cm² at (8.9, 2.1)" in ex.narration.value
     assert "sampled" not in ex.narration.value
+    assert ex.free(15) == 0  # "0 of them overlap nothing"
+    assert f"{ex.free(15)} of them overlap nothing" in ex.narration.value
     before = shown(ex)
     ex.step_btn.click()
     assert ex.header.value == "angle 2° · step 17/31" and bytes(ex.image.value) != before[4]
@@ -579,8 +588,8 @@ def test_save_pngs_of_chosen_steps(tree: SearchTreeExplorer, tmp_path: Path) -> 
     assert [p.name for p in paths] == ["step_0054.png", "step_0141.png"]
     lines = (tmp_path / "steps.txt").read_text(encoding="utf-8").splitlines()
     assert lines[0] == ("step_0054.png\tIDBFS depth 1 · sample 10 · sub-goal o13 · Level 1 · step 54/198\t"
-                        "Pushing o13 at 90° stopped after 0.5 cm (termination rule 1): it ran into o14. "
-                        "Level 2 is beyond IDBFS depth 1.")
+                        f"Pushing o13 at 90° stopped after 0.5 cm ({RULE1}); the blocking object is "
+                        "o14, the first object o13 touched. Level 2 is beyond IDBFS depth 1.")
     assert lines[1].startswith("step_0141.png\t") and "Level 2: back at the state before Level 1" in lines[1]
 
 
@@ -652,3 +661,12 @@ def test_an_explorer_needs_the_scene(make: Any, mincol: SearchTrace) -> None:
 def test_an_explorer_needs_a_step() -> None:
     with pytest.raises(ValueError, match="at least one step"):
         Explorer(0)
+
+
+def test_placement_free_counts_the_placements_that_overlap_nothing() -> None:
+    from namo_edu import scenarios
+
+    ex = PlacementExplorer(scenarios.paper_room(0.37, 0))  # the grid leaves free bands
+    k = ex.angle_index(0.0)
+    assert ex.free(k) == int(((ex.maps.overlap[k] < 1e-9) & ex.maps.valid[k]).sum()) > 0
+    assert f"{ex.free(k)} of them overlap nothing" in ex.narration_text(k)

@@ -103,6 +103,20 @@ class PlacementExplorer(Explorer):
         i, j = np.unravel_index(int(np.argmin(ov)), ov.shape)
         return float(self.maps.xs[j]), float(self.maps.ys[i]), float(ov[i, j])
 
+    def free(self, k: int) -> int:
+        """How many valid placements at angle ``k`` overlap nothing (on the grid).
+
+        Parameters
+        ----------
+        k
+            A step (an angle index).
+
+        Returns
+        -------
+        int
+        """
+        return int((self.maps.valid[k] & (self.maps.overlap[k] <= 1e-9)).sum())
+
     def render(self, k: int, caption: bool = False) -> bytes:
         return figure_png(placement_figure(self.scene, self.maps, k, samples=self.samples, used=self.used,
                                            caption=self.caption(k) if caption else ""))
@@ -116,7 +130,7 @@ class PlacementExplorer(Explorer):
         b = self.best(k)
         if b is None:
             return f"At {a} the straight path cannot join the start and goal zones: no valid placement."
-        free = int((self.maps.valid[k] & (self.maps.overlap[k] <= 1e-9)).sum())
+        free = self.free(k)
         c_max = float(self.maps.overlap[self.maps.valid].max()) if self.maps.valid.any() else 0.0
         s = (f"At {a}: {n_valid} valid placements, {free} of them overlap nothing. The least overlap "
              f"is {b[2]:.1f} cm² at ({b[0]:.1f}, {b[1]:.1f}). Rejection sampling accepts a placement "

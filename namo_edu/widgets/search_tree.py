@@ -212,6 +212,36 @@ class SearchTreeExplorer(Explorer):
         """
         return self.steps_[self.cursor if k is None else k]
 
+    def step_of(self, event: int) -> int:
+        """The explorer step (0-based) that shows trace event ``event``: the inverse of :meth:`event_index`.
+
+        Parameters
+        ----------
+        event
+            An index into ``trace.events``.
+
+        Returns
+        -------
+        int
+            The step; with ``events="search"`` it differs from the event index.
+
+        Raises
+        ------
+        ValueError
+            If this explorer leaves that event out (a footprint sample nobody searched).
+
+        Examples
+        --------
+        >>> from namo_edu.scenarios import fig4_scene
+        >>> from namo_edu.planners import plan
+        >>> ex = SearchTreeExplorer(plan(fig4_scene(), "straight", seed=0).trace, events="search")
+        >>> ex.step_of(196), ex.event_index(ex.step_of(196))
+        (134, 196)
+        """
+        if event not in self._index:
+            raise ValueError(f"event: {event} is not one of this explorer's steps")
+        return self._index[event]
+
     def info(self, k: int | None = None) -> nar.StepInfo:
         """Everything said about step ``k``: header, narration, node, queue, blocking.
 
