@@ -7,9 +7,10 @@ and the same sentences are the alt text of every exported step.
 
 The last section holds what the notebooks' worked answers count from a run:
 :func:`subgoal_searches` (each sub-goal's search in each footprint sample),
-:func:`push_tally` (how a set of pushes ended) and :func:`against_walls` (which objects a
+:func:`push_tally` (how a set of pushes ended), :func:`against_walls` (which objects a
 push left against a wall or a fixed object: what stopped a rule (1) push need not be its
-blocking object).
+blocking object) and :func:`corridor_overlap` (what a robot-wide band along a cleared
+corridor still overlaps).
 
 The words are the paper's: footprint, sub-goal, Level 1 / Level 2, blocking object,
 shrink step, IDBFS depth (Sec. IV).
@@ -32,9 +33,13 @@ import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from .model import Scenario, WorldState
 from .trace import SearchTrace, TraceEvent, TraceNode
+
+if TYPE_CHECKING:
+    from .planners import PlanResult
 
 #: Timeline markers: event kind → (label, symbol). A ``level`` marker is only shown when
 #: the search goes past Level 1; ``plan`` only when a plan was found.
@@ -57,6 +62,16 @@ OUTCOMES: dict[str, tuple[str, str]] = {
     "capped": ("distance cap", "⋯"),
     "failed": ("not enough", "○"),
 }
+
+#: What ended a push of each :attr:`~namo_edu.model.PushOutcome.status` (Sec. IV-B; rule 3
+#: is the package's distance cap, design §1).
+TERMINATION: dict[str, str] = {
+    "cleared": "termination rule (2): the object left the region to clear",
+    "blocked": "termination rule (1): an object hit a wall or an object that cannot be pushed",
+    "capped": "rule (3): the pusher travelled the distance cap before rule (1) or (2) held",
+    "infeasible": "nothing ended it: the pusher could not be placed, so the push never started",
+}
+
 
 
 def deg(angle: float | None) -> str:
@@ -804,11 +819,52 @@ def against_walls(scenario: Scenario, state: WorldState, names: Sequence[str] | 
     return tuple(out)
 
 
+def corridor_overlap(result: PlanResult, width: float | None = None) -> tuple[str, ...] | None:
+    """The objects that a band as wide as the robot along a plan's corridor overlaps, after the plan.
+
+    The straight-line planner clears a straight path 1.5 cm wide (Sec. V), narrower than
+    the robot (2.25 cm): a cleared corridor is not a passage the robot's body fits through
+    (design §1.1, reading ``corridor``).
+
+    Parameters
+    ----------
+    result
+        A ``straight`` plan.
+    width
+        The band's width (cm); the robot's width if None.
+
+    Returns
+    -------
+    tuple of str or None
+        The objects on the band in the plan's final state; None for a result without a
+        corridor (a failed plan, or another planner).
+
+    Examples
+    --------
+    >>> from namo_edu.scenarios import fig4_scene
+    >>> from namo_edu.planners import plan
+    >>> result = plan(fig4_scene(), "straight", seed=0)
+    >>> corridor_overlap(result, width=result.corridor.width)  # the corridor itself: cleared
+    ()
+    """
+    from .geometry import overlapping, straight_path
+    from .model import PathSpec
+
+    c = result.corridor
+    if c is None:
+        return None
+    band = straight_path(c.center, c.angle, PathSpec(c.length, result.scenario.robot.width if width is None
+                                                     else width))
+    return overlapping(result.scenario, result.final_state, band)
+
+
 __all__ = [
     "MARKERS",
     "SubgoalSearch",
+    "TERMINATION",
     "against_walls",
     "blocker_words",
+    "corridor_overlap",
     "OUTCOMES",
     "Marker",
     "QueueItem",

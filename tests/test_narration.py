@@ -463,3 +463,24 @@ def test_against_walls_names_the_end_of_the_chain_not_the_blocking_object(fig4: 
     assert nar.against_walls(scene, fig4.states[n6.after], ["o13"]) == ()
     assert nar.against_walls(scene, fig4.states[0], tol=0.15) == ("o14",)  # 0.1 cm below it
     assert nar.against_walls(scene, fig4.states[0], tol=0.0) == ()
+
+
+def test_termination_words_cover_every_push_status() -> None:
+    from typing import get_args
+
+    from namo_edu.model import PushStatus
+
+    assert set(nar.TERMINATION) == set(get_args(PushStatus))
+    assert nar.TERMINATION["blocked"].startswith("termination rule (1)")
+    assert nar.TERMINATION["cleared"].startswith("termination rule (2)")
+
+
+def test_a_cleared_corridor_is_not_a_robot_wide_passage() -> None:
+    from namo_edu.planners import plan
+    from namo_edu.scenarios import fig4_scene
+
+    result = plan(fig4_scene(), "straight", seed=0)
+    assert result.corridor is not None and result.corridor.width == 1.5
+    assert nar.corridor_overlap(result, width=1.5) == ()  # the straight path itself is clear
+    assert nar.corridor_overlap(result) == ("o13", "shelf1")  # 2.25 cm wide: still blocked
+    assert nar.corridor_overlap(plan(fig4_scene(), "straight", seed=0, max_level=1)) is None
