@@ -720,7 +720,7 @@ _TALLY_ORDER = ("solved", "subgoal", "blocked", "capped", "failed", "infeasible"
 
 
 def push_tally(nodes: Sequence[TraceNode], *, listed: int = 4) -> str:
-    """How a set of pushes ended, counted per outcome, e.g. ``"2 blocked: 30° (blocking object o14), …"``.
+    """How a set of pushes ended, counted per outcome, e.g. ``"blocked ×2: 30° (blocking object o14), …"``.
 
     Parameters
     ----------
@@ -742,7 +742,7 @@ def push_tally(nodes: Sequence[TraceNode], *, listed: int = 4) -> str:
     >>> from namo_edu.planners import plan
     >>> first = subgoal_searches(plan(fig4_scene(), "straight", seed=0).trace)[0]
     >>> push_tally(first.nodes)
-    '2 blocked: 90° (blocking object o14), 180° (blocking object: a wall or a fixed object); 21 infeasible'
+    'blocked ×2: 90° (blocking object o14), 180° (blocking object: a wall or a fixed object); infeasible ×21'
     """
     groups: dict[str, list[TraceNode]] = {}
     for n in nodes:
@@ -753,7 +753,7 @@ def push_tally(nodes: Sequence[TraceNode], *, listed: int = 4) -> str:
         ns = groups.get(key, [])
         if not ns:
             continue
-        text = f"{len(ns)} {OUTCOMES[key][0]}"
+        text = f"{OUTCOMES[key][0]} ×{len(ns)}"
         if len(ns) <= listed:
             text += ": " + ", ".join(_tally_item(n, key) for n in ns)
         parts.append(text)

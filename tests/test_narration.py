@@ -443,13 +443,13 @@ def test_subgoal_searches_of_a_failed_mincol_run(mincol: SearchTrace) -> None:
 def test_push_tally(fig4: SearchTrace, fig3: SearchTrace) -> None:
     fig4_found, fig3_found = nar.subgoal_searches(fig4), nar.subgoal_searches(fig3)
     assert nar.push_tally(fig4_found[0].nodes) == (
-        "2 blocked: 90° (blocking object o14), 180° (blocking object: a wall or a fixed object); "
-        "21 infeasible")
+        "blocked ×2: 90° (blocking object o14), 180° (blocking object: a wall or a fixed object); "
+        "infeasible ×21")
     level2 = [n for n in fig4_found[-1].nodes if n.level == 2 and n.object == "o14"]
-    assert nar.push_tally(level2) == "2 moved out of the way: 0°, 180°; 22 infeasible"
+    assert nar.push_tally(level2) == "moved out of the way ×2: 0°, 180°; infeasible ×22"
     before = [n for n in fig3_found[4].nodes if n.result != "solved"]
-    assert nar.push_tally(before) == "2 blocked: 30° (blocking object o14), 45° (blocking object o14)"
-    assert nar.push_tally(fig3_found[4].nodes, listed=1) == "1 sub-goal solved: 60°; 2 blocked"
+    assert nar.push_tally(before) == "blocked ×2: 30° (blocking object o14), 45° (blocking object o14)"
+    assert nar.push_tally(fig3_found[4].nodes, listed=1) == "sub-goal solved ×1: 60°; blocked ×2"
     assert nar.push_tally(()) == "no push"
     assert nar.push_tally([fig4.nodes[0]]) == "no push"  # a root is not a push
 
