@@ -1,7 +1,7 @@
 """What each step of a search trace means, in words: headers, narration, queue, markers.
 
-Every function here is a pure function of a :class:`~namo_edu.trace.SearchTrace` and a
-cursor (an event index); nothing imports matplotlib, ipywidgets or pymunk. The explorers
+The step texts are pure functions of a :class:`~namo_edu.trace.SearchTrace` and a cursor
+(an event index); nothing here imports matplotlib, ipywidgets or pymunk. The explorers
 in :mod:`namo_edu.widgets` show these texts beside the pictures of :mod:`namo_edu.views`,
 and the same sentences are the alt text of every exported step.
 
