@@ -171,8 +171,8 @@ def reading_from_args(
     --------
     >>> args = build_parser().parse_args(["plan", "s.json", "-o", "p.json", "--corridor", "body",
     ...                                   "--push-cap", "none"])
-    >>> reading_from_args(args).changes()
-    {'corridor': 'body', 'push_cap': None}
+    >>> reading_from_args(args).changes()  # the default reading's layout, and the two switches
+    {'layout': 'scatter', 'corridor': 'body', 'push_cap': None}
     """
     import dataclasses
 

@@ -24,6 +24,7 @@ from namo_edu.experiments import ROW_KEYS, ExperimentError, Summary, Trial
 from namo_edu.model import NamoError, Pose, polygon_centroid
 from namo_edu.planners import plan, plan_to_dict
 from namo_edu.push_search import SearchSettings
+from namo_edu.readings import DEFAULT
 from namo_edu.scenarios import paper_room
 from namo_edu.validate import Validation
 
@@ -50,7 +51,7 @@ def test_trials_are_listed_clutter_first_with_one_room_per_clutter_and_trial() -
         (0.37, 0, 0, "straight"), (0.37, 0, 0, "mincol"), (0.37, 0, 0, "mincol (no-shrink)"),
         (0.37, 1, 1, "straight"), (0.37, 1, 1, "mincol"), (0.37, 1, 1, "mincol (no-shrink)"),
     ]
-    assert {t.layout for t in ts} == {"grid"}
+    assert {t.layout for t in ts} == {DEFAULT.layout} and {t.reading for t in ts} == {DEFAULT}
     assert ts == ex.trials(["straight", "mincol"], [18, 0.37], 2, ablations=("none", "no-shrink"))
     assert pickle.loads(pickle.dumps((ts[2], FAST, ex.run_trial))) == (ts[2], FAST, ex.run_trial)
 

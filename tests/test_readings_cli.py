@@ -8,6 +8,7 @@ each in a subprocess in a folder of its own.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import subprocess
@@ -127,7 +128,7 @@ def test_the_findings_are_what_the_rows_say() -> None:
         "≥ 5/10 at 43 % and at 49 % (ours scaled to 10 trials)).",
         "Closest to the paper's Table I: b-stop, at a distance of 2 (the paper's own table is at 0).",
         "The straight-line planner at 43 %: from 1/10 (b-stop) to 10/10 (default); the paper's 0/10.",
-        "The minimal collision planner at 43 %: from 7/10 (b-stop) to 7/10 (default); the paper's 7/10.",
+        "The minimal collision planner at 43 %: 7/10 under every reading; the paper's 7/10.",
         "Plans the validator rejected against the continuous motion: 22 under b-stop.",  # 2 a cell
     ]
     table = reports.summary_table(results, readings)
@@ -187,9 +188,9 @@ def test_plan_switches_become_the_reading_and_the_search_settings() -> None:
     args = parse("plan", "s.json", "-o", "p.json", "--endpoints", "sampled", "--contact", "stop",
                  "--corridor", "body", "--start-goal", "room", "--push-cap", "none",
                  "--footprint", "waypoints")
-    r = reading_from_args(args)
-    assert r == Reading(endpoints="sampled", contact="stop", corridor="body", start_goal="room",
-                        push_cap=None, footprint="waypoints")
+    r = reading_from_args(args)  # the default reading, with the switches given
+    assert r == dataclasses.replace(DEFAULT, endpoints="sampled", contact="stop", corridor="body",
+                                    start_goal="room", push_cap=None, footprint="waypoints")
     s = r.search(SearchSettings(samples=3))
     assert (s.endpoints, s.corridor, s.start_goal, s.footprint, s.push_distance, s.samples) == (
         "sampled", "body", "room", "waypoints", None, 3)
@@ -205,8 +206,8 @@ def test_push_cap_and_push_distance_mean_the_same(argv: list[str]) -> None:
 def test_table_and_readings_take_every_switch() -> None:
     switches = ["--endpoints", "sampled", "--contact", "stop", "--layout", "jittered", "--jitter", "0.8",
                 "--corridor", "body", "--start-goal", "room", "--push-cap", "6", "--footprint", "waypoints"]
-    want = Reading(endpoints="sampled", contact="stop", layout="jittered", jitter=0.8, corridor="body",
-                   start_goal="room", push_cap=6.0, footprint="waypoints")
+    want = dataclasses.replace(DEFAULT, endpoints="sampled", contact="stop", layout="jittered", jitter=0.8,
+                               corridor="body", start_goal="room", push_cap=6.0, footprint="waypoints")
     assert reading_from_args(parse("table", *switches)) == want
     assert reading_from_args(parse("readings", "-o", "d", *switches)) == want
     assert reading_from_args(parse("table", "--layout", "scatter")).layout == "scatter"
