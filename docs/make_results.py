@@ -24,6 +24,7 @@ from typing import Any
 from namo_edu import experiments as ex
 from namo_edu import reports
 from namo_edu.geometry import overlapping
+from namo_edu.push_search import SearchSettings
 from namo_edu.readings import DEFAULT, ORIGINAL, Reading, declared, reading_text
 from namo_edu.scenarios import PAPER_CLUTTER
 from namo_edu.viz import plan_footprint
@@ -106,8 +107,8 @@ def main() -> None:
     if slow:
         raise SystemExit(f"{len(slow)} baseline successes took more than {RRT_LIMIT_50} s: the lowered limit "
                          "of the 50-per-level run would change them")
-    ex.write_report(rows10, RUN / "default10")
-    ex.write_report(rows50, RUN / "default50")
+    ex.write_report(rows10, RUN / "default10", SearchSettings())
+    ex.write_report(rows50, RUN / "default50", SearchSettings())
     table10 = (RUN / "default10" / ex.TABLE_MD).read_text(encoding="utf-8").split("\n", 1)[1].lstrip()
     table50 = (RUN / "default50" / ex.TABLE_MD).read_text(encoding="utf-8").split("\n", 1)[1].lstrip()
     facts = reports.findings(results, readings)
