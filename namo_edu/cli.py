@@ -697,7 +697,7 @@ def _file_format(path: str) -> Any:
 
 def _plan_figure(scene: Scenario, path: str) -> Any:
     from .geometry import straight_path
-    from .model import state_from_polygons
+    from .model import PathSpec, state_from_polygons
     from .validate import load_plan
     from .viz import world_figure
 
@@ -706,7 +706,8 @@ def _plan_figure(scene: Scenario, path: str) -> Any:
     region = None
     if "corridor" in data:
         c = data["corridor"]
-        region = straight_path((c["center"][0], c["center"][1]), c["angle"], scene.path)
+        width = c["width"]  # the plan's own corridor (as wide as the robot under corridor=body)
+        region = straight_path((c["center"][0], c["center"][1]), c["angle"], PathSpec(c["length"], width))
     pushes = ", ".join(f"{p['object']} {math.degrees(p['angle']):.0f}°" for p in data["pushes"])
     verdict = "plan" if data["success"] else "no plan"
     title = f"{scene.name}: {data['planner']} {verdict}" + (f" — {pushes}" if pushes else "")
@@ -978,7 +979,7 @@ def build_parser() -> argparse.ArgumentParser:
     ta = sub.add_parser("table", help="reproduce the paper's Table I (resumable)")
     _add_run_options(ta, "paper: 10")
     ta.add_argument("--ablations", help="also run: no-level2,no-shrink,no-idbfs")
-    ta.add_argument("--quick", action="store_true", help="2 trials at 18 and 37 %% with small settings")
+    ta.add_argument("--quick", action="store_true", help="2 trials at 18 and 43 %% with small settings")
     add_reading_options(ta, ALL_SWITCHES)
     ta.add_argument("-o", "--output", default="results", help="output folder (default results/)")
     ta.set_defaults(func=cmd_table)

@@ -261,7 +261,7 @@ def plan_straight(
     An outer loop over the IDBFS depth 0 … L_max; at each depth, ``settings.samples``
     fresh placements of the straight path drawn by the heuristic; for each, push planning
     with that depth limit clears its objects sub-goal by sub-goal. The first plan found
-    is returned, so plans with fewer levels win.
+    is returned, so plans with fewer levels win among the sampled placements.
 
     At depth 0 only a placement that overlaps no object succeeds; a placement over a fixed
     object is skipped. Sub-goals are cleared in order along the path.
