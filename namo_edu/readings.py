@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 from .model import NamoError
 from .push_search import READING_VALUES, SearchSettings
+from .scenarios import DEFAULT_LAYOUT, DEFAULT_START_GOAL
 
 if TYPE_CHECKING:
     from .model import Scenario
@@ -202,7 +203,7 @@ ORIGINAL = Reading("original")
 #: (docs/readings.md): the squares scattered, every other switch as the original.
 #: ``paper_room``, ``namo-edu table`` and the notebooks use it; ``namo-edu plan`` and
 #: :func:`~namo_edu.planners.plan` keep the scenario's own query (:func:`for_plan_files`).
-DEFAULT = Reading("layout=scatter", layout="scatter")
+DEFAULT = Reading("layout=scatter", layout=DEFAULT_LAYOUT, start_goal=DEFAULT_START_GOAL)
 
 
 def for_plan_files(reading: Reading) -> Reading:

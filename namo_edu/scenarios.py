@@ -70,6 +70,12 @@ def square_side(clutter: float, n_objects: int = 20, room: Room = PAPER_ROOM) ->
     return math.sqrt(clutter * (x1 - x0) * (y1 - y0) / n_objects)
 
 
+#: The room generator's layout and start/goal rule when none is given: those of the package's
+#: default reading (:data:`namo_edu.readings.DEFAULT`, which is built from them).
+DEFAULT_LAYOUT: Layout = "scatter"
+DEFAULT_START_GOAL: StartGoal = "free"
+
+
 def paper_room(
     clutter: float = 0.37,
     seed: int = 0,
@@ -90,8 +96,8 @@ def paper_room(
         Seeds every random choice (jitter, rotation, scatter, start and goal).
     layout
         Reading ``layout`` of design §1.1, for the paper's "20 squares that are near evenly
-        distributed throughout the room" (Sec. V); None: the default reading's
-        (:data:`namo_edu.readings.DEFAULT`, with its jitter). ``"grid"``: one square per cell of a
+        distributed throughout the room" (Sec. V); None: :data:`DEFAULT_LAYOUT`, the
+        default reading's (:data:`namo_edu.readings.DEFAULT`). ``"grid"``: one square per cell of a
         4 (x) × 5 (y) grid, offset inside its cell by ``jitter`` (fractions of the cell's
         slack in x and y). The default jitters x by half the slack and keeps the rows
         aligned: the free bands between rows then turn the full-size body at 18 % only, the
@@ -111,7 +117,7 @@ def paper_room(
         Each square turns by a uniform angle in ``[-rotation, rotation]`` (rad).
     start_goal
         Reading ``start / goal`` of design §1.1, the rule of :func:`sample_end_pose`
-        (None: the default reading's):
+        (None: :data:`DEFAULT_START_GOAL`, the default reading's):
         ``"free"``, a pose whose full-size body touches no object where one exists (else
         one whose centre is free); ``"room"``, any pose whose body fits in the room (Sec.
         III: "only valid if … the rigid body … fits within the rectangle").
@@ -142,14 +148,8 @@ def paper_room(
     """
     if not 0.0 < clutter <= 0.6:
         raise ScenarioError("paper_room", "clutter", f"must be in (0, 0.6], got {clutter!r}")
-    if layout is None or start_goal is None:
-        from .readings import DEFAULT
-
-        if layout is None:
-            layout = DEFAULT.layout  # type: ignore[assignment]
-            if jitter is None and layout == "jittered":
-                jitter = DEFAULT.jitter
-        start_goal = DEFAULT.start_goal if start_goal is None else start_goal  # type: ignore[assignment]
+    layout = DEFAULT_LAYOUT if layout is None else layout
+    start_goal = DEFAULT_START_GOAL if start_goal is None else start_goal
     if layout not in LAYOUTS:
         raise ScenarioError("paper_room", "layout",
                             f"must be one of {', '.join(LAYOUTS)}, got {layout!r}")
