@@ -74,6 +74,7 @@ nitpicky = False
 # dollarmath: the notebooks' $O_j$ become math, typeset in the reader's browser by the copy
 # of MathJax the site serves itself (see copy_mathjax below).
 myst_enable_extensions = ["colon_fence", "deflist", "dollarmath"]
+nb_render_markdown_format = "myst"  # a notebook's Markdown outputs (tables) render as the pages do
 myst_heading_anchors = 3
 
 nb_execution_mode = "force"  # notebooks are committed without outputs
