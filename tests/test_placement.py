@@ -326,7 +326,7 @@ def test_free_share_by_hand() -> None:
 
 def test_free_share_is_the_share_of_free_samples() -> None:
     """In the grid room, where many placements are free, the drawn samples agree with it."""
-    scene = scenarios.paper_room(0.37, 0)
+    scene = scenarios.paper_room(0.37, 0, layout="grid")
     maps = overlap_maps(scene)
     p = free_share(maps)
     assert 0.0 < p < 1.0

@@ -666,7 +666,7 @@ def test_an_explorer_needs_a_step() -> None:
 def test_placement_free_counts_the_placements_that_overlap_nothing() -> None:
     from namo_edu import scenarios
 
-    ex = PlacementExplorer(scenarios.paper_room(0.37, 0))  # the grid leaves free bands
+    ex = PlacementExplorer(scenarios.paper_room(0.37, 0, layout="grid"))  # the grid leaves free bands
     k = ex.angle_index(0.0)
     assert ex.free(k) == int(((ex.maps.overlap[k] < 1e-9) & ex.maps.valid[k]).sum()) > 0
     assert f"{ex.free(k)} of them overlap nothing" in ex.narration_text(k)
