@@ -7,7 +7,8 @@ Build it (offline; every warning is an error)::
 At build start this file
 
 * copies ``../notebooks/*.ipynb`` into ``tutorials/`` (Sphinx only reads sources inside
-  ``docs/``); the copies are not committed, and copies whose notebook is gone are removed;
+  ``docs/``); the copies are not committed, and copies whose notebook is gone are removed
+  (the test suite hands over the notebooks it has executed already, see ``copy_notebooks``);
 * sets ``NAMO_EDU_FAST=1`` and ``MPLBACKEND=Agg`` unless they are set already, so that the
   kernels that execute the notebooks run in the package's fast mode, and
   ``NAMO_EDU_STATIC_PLAYER=1``, so that every explorer also displays its offline player
@@ -81,6 +82,9 @@ nb_execution_mode = "force"  # notebooks are committed without outputs
 nb_execution_raise_on_error = True  # a failing cell fails the build
 nb_execution_timeout = 300
 nb_execution_in_temp = True  # files a notebook writes do not land in docs/
+#: Notebooks the test suite has executed already (see copy_notebooks): rendered, not re-run.
+EXECUTED = Path(os.environ["NAMO_EDU_EXECUTED_NOTEBOOKS"]) if os.environ.get("NAMO_EDU_EXECUTED_NOTEBOOKS") else None
+nb_execution_excludepatterns = ["tutorials/*.ipynb"] if EXECUTED is not None else []
 nb_merge_streams = True
 # A static page has no kernel: an explorer's buttons cannot step there, and its live view
 # needs the widget manager's JavaScript from a CDN. An explorer executed here displays its
@@ -220,9 +224,19 @@ def api_modules() -> list[str]:
 
 
 def copy_notebooks() -> list[Path]:
-    """Copy ``notebooks/*.ipynb`` into ``tutorials/``; drop copies whose source is gone."""
+    """Copy ``notebooks/*.ipynb`` into ``tutorials/``; drop copies whose source is gone.
+
+    With ``NAMO_EDU_EXECUTED_NOTEBOOKS=DIR`` (the test suite, which has executed every
+    notebook once already) the copies are DIR's executed notebooks, and the build renders
+    their outputs instead of executing them again (:data:`nb_execution_excludepatterns`).
+    """
     TUTORIALS.mkdir(exist_ok=True)
     sources = sorted(NOTEBOOKS.glob("*.ipynb")) if NOTEBOOKS.is_dir() else []
+    if EXECUTED is not None:
+        missing = [p.name for p in sources if not (EXECUTED / p.name).is_file()]
+        if missing:
+            raise RuntimeError(f"docs/conf.py: NAMO_EDU_EXECUTED_NOTEBOOKS: {EXECUTED} lacks {', '.join(missing)}")
+        sources = [EXECUTED / p.name for p in sources]
     names = {p.name for p in sources}
     for stale in TUTORIALS.glob("*.ipynb"):
         if stale.name not in names:

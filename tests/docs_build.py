@@ -2,7 +2,8 @@
 ``tests/browser/test_docs_site.py``.
 
 The site is built the way a developer builds it (``sphinx-build -W --keep-going -b html``,
-offline, notebooks executed with ``NAMO_EDU_FAST=1`` and ``MPLBACKEND=Agg``) into the
+offline, notebooks executed with ``NAMO_EDU_FAST=1`` and ``MPLBACKEND=Agg`` — the session's one
+execution of them, shared with ``tests/test_notebooks.py``, see ``executed_notebooks``) into the
 session's base temporary directory. The first caller builds and records the result in
 ``build.json`` beside the output; every later caller in the same session reads that file,
 whichever test module it is in.
@@ -19,6 +20,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import pytest
+from executed_notebooks import executed_all
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -45,9 +47,15 @@ class SiteBuild:
                 if ("WARNING" in line or "ERROR" in line) and KERNEL_NOTICE not in line]
 
 
-def build_site(out: Path) -> SiteBuild:
-    """Run ``sphinx-build -W --keep-going -b html docs <out>/html`` in a subprocess."""
+def build_site(out: Path, executed: Path | None = None) -> SiteBuild:
+    """Run ``sphinx-build -W --keep-going -b html docs <out>/html`` in a subprocess.
+
+    ``executed``: a folder holding every notebook already executed (``executed_notebooks``);
+    the build renders those instead of executing the notebooks again (``docs/conf.py``).
+    """
     env = {**os.environ, "NAMO_EDU_FAST": "1", "MPLBACKEND": "Agg"}
+    if executed is not None:
+        env["NAMO_EDU_EXECUTED_NOTEBOOKS"] = str(executed)
     cmd = [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-b", "html",
            "-d", str(out / "doctrees"), str(DOCS), str(out / "html")]
     t0 = time.perf_counter()
@@ -63,6 +71,6 @@ def session_site(tmp_path_factory: pytest.TempPathFactory) -> SiteBuild:
         data = json.loads(record.read_text(encoding="utf-8"))
         return SiteBuild(Path(data["html"]), data["returncode"], data["output"], data["seconds"])
     out.mkdir(parents=True, exist_ok=True)
-    site = build_site(out)
+    site = build_site(out, executed_all(tmp_path_factory))
     record.write_text(json.dumps({**asdict(site), "html": str(site.html)}), encoding="utf-8")
     return site

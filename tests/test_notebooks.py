@@ -2,7 +2,8 @@
 
 Every notebook in ``notebooks/`` is executed top to bottom in a fresh ``python3`` kernel with
 ``NAMO_EDU_FAST=1`` (the notebooks' parameters cell shrinks samples and budgets when it is
-set) and ``MPLBACKEND=Agg``, then its outputs are checked: no error, no traceback or warning
+set) and ``MPLBACKEND=Agg`` — once per test session, by ``executed_notebooks``, whose run the
+documentation build renders too — then its outputs are checked: no error, no traceback or warning
 on stderr, and the pictures, explorers and numbers the prose talks about. Explorers are
 checked through the widget state nbclient stores: their header must read step 1.
 
@@ -19,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from executed_notebooks import executed
 
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient", reason="needs the test extra: pip install -e '.[test]'")
@@ -41,7 +43,6 @@ EXPECTED = [
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
 FAST_LINE = 'FAST = os.environ.get("NAMO_EDU_FAST", "0") == "1"'
-CELL_TIMEOUT = 300  # s per cell; a whole notebook takes well under 30 s in fast mode
 
 #: What each executed notebook must show. ``text``: regexes over its stdout and text
 #: outputs; ``mimes``: output types it must display; ``header``: a regex (searched) that the
@@ -178,14 +179,9 @@ def _headers(nb: Any) -> list[str]:
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
-def test_notebook_runs_in_fast_mode(path: Path, monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
-    monkeypatch.setenv("NAMO_EDU_FAST", "1")
-    monkeypatch.setenv("MPLBACKEND", "Agg")
-    monkeypatch.setenv("TMPDIR", str(tmp_path))  # the kernel's temporary files land here
-    nb = _read(path)
-    client = nbclient.NotebookClient(nb, timeout=CELL_TIMEOUT, kernel_name="python3",
-                                     resources={"metadata": {"path": str(NOTEBOOKS_DIR)}})
-    client.execute()
+def test_notebook_runs_in_fast_mode(path: Path, tmp_path_factory: pytest.TempPathFactory) -> None:
+    # Executed once per session (see executed_notebooks): the docs build renders the same run.
+    nb = _read(executed(path, tmp_path_factory))
 
     outs = _outputs(nb)
     errors = [f"{o.ename}: {o.evalue}" for o in outs if o.output_type == "error"]
