@@ -5,7 +5,9 @@
 * :class:`RRTExplorer` — the shrink ladder of RRT-Connect and the hand-off to the push
   planner (Sec. IV-A);
 * :class:`PlacementExplorer` — occupancy grid ⊛ path mask = overlap map (Sec. IV-A);
-* :class:`IDBFSExplorer` — one small tree per IDBFS depth limit (Sec. IV-C).
+* :class:`IDBFSExplorer` — one small tree per IDBFS depth limit (Sec. IV-C);
+* :class:`Compare` — the three planners on one room: a table of their results and their
+  explorers stepped together (Sec. V).
 
 Every explorer has the controls ``|◀ first``, ``◀ Back``, ``Step ▶``, ``last ▶|``, Play with
 a speed, and a slider; it starts paused; ``step()``, ``back()``, ``goto(k)`` do what the
@@ -17,9 +19,10 @@ the offline player, which a static page shows in place of the live widget.
 """
 
 from ._base import Explorer
+from .compare import Compare
 from .idbfs import IDBFSExplorer
 from .placement import PlacementExplorer
 from .rrt import RRTExplorer
 from .search_tree import SearchTreeExplorer
 
-__all__ = ["Explorer", "IDBFSExplorer", "PlacementExplorer", "RRTExplorer", "SearchTreeExplorer"]
+__all__ = ["Compare", "Explorer", "IDBFSExplorer", "PlacementExplorer", "RRTExplorer", "SearchTreeExplorer"]

@@ -1,0 +1,158 @@
+"""Planners side by side: one room, their results in one table, their traces stepped together."""
+
+from __future__ import annotations
+
+import html
+from collections.abc import Sequence
+from typing import Any
+
+import ipywidgets as W
+
+from ..comparison import SUMMARY_HEADER, effort_markdown, summarize
+from ..planners import PlanResult
+from ._base import Explorer, control_layout, static_player_requested, wrapping_row
+from ._player import PLAYER_BUDGET
+from .rrt import RRTExplorer
+from .search_tree import SearchTreeExplorer
+
+
+def explorer_for(result: PlanResult) -> Explorer | None:
+    """The explorer that replays a planner's trace, or None when it has nothing to step.
+
+    Push planners (``straight``, ``mincol``) open a :class:`SearchTreeExplorer`; the
+    baseline (``rrt``) an :class:`RRTExplorer` of its attempt.
+
+    Parameters
+    ----------
+    result
+        A planner's result.
+
+    Returns
+    -------
+    Explorer or None
+        None when the trace holds no step (e.g. the baseline's start pose is in collision).
+    """
+    try:
+        if result.planner == "rrt":
+            return RRTExplorer(result.trace)
+        return SearchTreeExplorer(result.trace)
+    except ValueError:  # the trace has no events / no RRT attempts
+        return None
+
+
+def _table_html(results: Sequence[PlanResult]) -> str:
+    def row(cells: Sequence[str], tag: str) -> str:
+        return "<tr>" + "".join(f"<{tag}>{html.escape(c)}</{tag}>" for c in cells) + "</tr>"
+
+    body = "".join(row(summarize(r).cells(), "td") for r in results)
+    return f"<table class='namo-compare'>{row(SUMMARY_HEADER, 'th')}{body}</table>"
+
+
+class Compare:
+    """The planners' results on one room: a table, then their explorers stepped together.
+
+    The shared controls (``|◀ first``, ``◀ Back``, ``Step ▶``, ``last ▶|`` and a slider) move
+    every explorer to the same step number, each stopping at its own last step; each
+    explorer keeps its own controls too.
+
+    Parameters
+    ----------
+    results
+        The planners' results on the same room (e.g. ``[plan(scene, p, seed) for p in
+        PLANNERS]``).
+
+    Attributes
+    ----------
+    explorers : list of Explorer or None
+        One per result, in order; None where a trace has nothing to step.
+    table : ipywidgets.HTML
+        Success, pushes, pushes simulated, time, footprint area and the objects on it.
+    effort : str
+        The push planners' search effort beside the exhaustive ``(ng)^n`` (Markdown, see
+        :func:`namo_edu.comparison.effort_markdown`).
+    slider : ipywidgets.IntSlider
+        The shared step (0-based).
+    widget : ipywidgets.VBox
+        Everything, for display.
+
+    Raises
+    ------
+    ValueError
+        With no results, or results of different rooms.
+    """
+
+    def __init__(self, results: Sequence[PlanResult]) -> None:
+        if not results:
+            raise ValueError("results: give at least one planner's result")
+        names = {r.scenario.name for r in results}
+        if len(names) > 1:
+            raise ValueError(f"results: they plan different rooms ({', '.join(sorted(names))})")
+        self.results = list(results)
+        self.explorers = [explorer_for(r) for r in self.results]
+        self.table = W.HTML(_table_html(self.results))
+        self.effort = effort_markdown(self.results)
+        n = max((e.n_steps for e in self.explorers if e is not None), default=1)
+        self.slider = W.IntSlider(min=0, max=n - 1, value=0, description="all at step", readout=True,
+                                  continuous_update=False, layout=W.Layout(width="60%"))
+        self.slider.observe(lambda _: self._sync(), names="value")
+        buttons = []
+        for label, move in (("|◀ first", lambda: 0), ("◀ Back", lambda: self.slider.value - 1),
+                            ("Step ▶", lambda: self.slider.value + 1), ("last ▶|", lambda: n - 1)):
+            b = W.Button(description=label, tooltip=f"{label.strip('|◀▶ ')}: every planner",
+                         layout=control_layout())
+            b.on_click(lambda _, m=move: self.goto(m()))
+            buttons.append(b)
+        self.first_btn, self.back_btn, self.step_btn, self.last_btn = buttons
+        panels = [W.VBox([W.HTML(f"<b>{html.escape(r.planner)}</b>"),
+                          e.widget if e is not None else W.HTML(f"nothing to step: {html.escape(r.reason)}")],
+                         layout=W.Layout(flex="1 1 480px", min_width="0"))
+                  for r, e in zip(self.results, self.explorers, strict=True)]
+        row = W.HBox(panels, layout=W.Layout(flex_flow="row wrap", align_items="flex-start"))
+        self.widget = W.VBox([self.table, self.slider, wrapping_row(buttons), row])
+
+    def goto(self, k: int) -> None:
+        """Move every explorer to step ``k`` (clamped to each one's steps).
+
+        Parameters
+        ----------
+        k
+            A step (0-based).
+        """
+        self.slider.value = max(0, min(int(self.slider.max), int(k)))
+
+    def _sync(self) -> None:
+        for e in self.explorers:
+            if e is not None:
+                e.goto(min(int(self.slider.value), e.n_steps - 1))
+
+    def summary_text(self) -> str:
+        """One line per planner: success or reason, pushes, pushes simulated (plain text)."""
+        return "\n".join(f"{s.planner}: {'plan' if s.success else 'no plan (' + s.reason + ')'}, "
+                         f"{s.pushes} pushes, {s.simulated} pushes simulated"
+                         for s in map(summarize, self.results))
+
+    def player_html(self) -> str:
+        """The table and each explorer's offline player, for a page without a kernel.
+
+        Returns
+        -------
+        str
+            HTML; each player steps on its own (a static page cannot link them).
+        """
+        parts = [self.table.value]
+        for r, e in zip(self.results, self.explorers, strict=True):
+            body = e.player_html(max_bytes=PLAYER_BUDGET // 3) if e is not None else \
+                f"<p>nothing to step: {html.escape(r.reason)}</p>"
+            parts.append(f"<h4>{html.escape(r.planner)}</h4>{body}")
+        return "\n".join(parts)
+
+    def _repr_mimebundle_(self, **kwargs: Any) -> Any:
+        """The live widget; with ``NAMO_EDU_STATIC_PLAYER=1`` also :meth:`player_html`."""
+        bundle = self.widget._repr_mimebundle_(**kwargs)
+        data = bundle[0] if isinstance(bundle, tuple) else bundle
+        if isinstance(data, dict):
+            data = {**data, "text/plain": self.summary_text()}
+            if static_player_requested():
+                data["text/html"] = self.player_html()
+            return (data, bundle[1]) if isinstance(bundle, tuple) else data
+        return bundle

@@ -1,0 +1,79 @@
+"""The planners side by side (issue #13): the comparison's numbers and the Compare widget."""
+
+from __future__ import annotations
+
+import pytest
+from explorer_traces import MINCOL_OPTIONS
+
+from namo_edu import comparison, scenarios
+from namo_edu.planners import PlanResult, plan
+from namo_edu.widgets import Compare
+
+
+@pytest.fixture(scope="module")
+def fig3_results() -> list[PlanResult]:
+    scene = scenarios.fig3_scene()
+    return [plan(scene, "rrt", 0, time_limit=0.5), plan(scene, "straight", 0),
+            plan(scene, "mincol", 0, **MINCOL_OPTIONS)]
+
+
+def test_exhaustive_tree_is_the_papers_formula() -> None:
+    assert comparison.exhaustive_nodes(10, 10) == 10**20  # Sec. III: "10^20 nodes"
+    assert comparison.exhaustive_nodes(4, 24) == 96**4
+
+
+def test_search_effort_counts_the_fig3_search(fig3_results: list[PlanResult]) -> None:
+    straight = fig3_results[1]
+    effort = comparison.search_effort(straight.trace)
+    assert (effort.simulated, effort.cached, effort.expansions) == (87, 0, 6)
+    assert effort.simulated == straight.stats["pushes_simulated"]
+    assert effort.pruned == {"direction cannot clear": 11}
+    assert effort.spared_at_most() == 11  # a direction prune spares one push
+
+
+def test_prune_rules_name_every_reason_the_planners_write() -> None:
+    assert comparison.prune_rule("duplicate: this object was already pushed out of this region") == \
+        "duplicate expansion"
+    assert comparison.prune_rule("o3 is already out of its region: no push needed") == "already out of its region"
+    assert comparison.prune_rule("the path overlaps shelf1, which cannot be pushed") == "footprint on a fixed object"
+    assert comparison.prune_rule("something new") == "other"
+
+
+def test_the_table_has_a_row_per_planner(fig3_results: list[PlanResult]) -> None:
+    table = comparison.comparison_markdown(fig3_results).splitlines()
+    assert len(table) == 5
+    assert table[3] == "| straight | yes | 2 | 87 | {:.1f} | 26.2 | o11, o13 |".format(fig3_results[1].stats["time_s"])
+    effort = comparison.effort_markdown(fig3_results).splitlines()
+    assert [row.split(" | ")[0] for row in effort[2:]] == ["| straight", "| mincol"]  # no baseline row
+    assert effort[2].endswith("| 11 | 8.49e+07 |")
+
+
+def test_compare_steps_every_explorer_together(fig3_results: list[PlanResult]) -> None:
+    w = Compare(fig3_results)
+    live = [e for e in w.explorers if e is not None]
+    assert len(live) == 3 and w.slider.max == max(e.n_steps for e in live) - 1
+    w.step_btn.click()
+    w.step_btn.click()
+    w.back_btn.click()
+    assert [e.cursor for e in live] == [min(1, e.n_steps - 1) for e in live]
+    w.last_btn.click()
+    assert [e.cursor for e in live] == [e.n_steps - 1 for e in live]  # each stops at its own last step
+    w.first_btn.click()
+    assert [e.cursor for e in live] == [0, 0, 0]
+    assert "straight: plan, 2 pushes, 87 pushes simulated" in w.summary_text()
+    assert w.table.value.count("<tr>") == 4
+
+
+def test_compare_shows_the_static_players(fig3_results: list[PlanResult], monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("NAMO_EDU_STATIC_PLAYER", "1")
+    data = Compare(fig3_results)._repr_mimebundle_()
+    html = (data[0] if isinstance(data, tuple) else data)["text/html"]
+    assert html.count('class="namo-player"') == 3 and html.index("<h4>rrt</h4>") < html.index("<h4>mincol</h4>")
+
+
+def test_compare_refuses_results_of_different_rooms(fig3_results: list[PlanResult]) -> None:
+    other = plan(scenarios.fig4_scene(), "straight", 0)
+    with pytest.raises(ValueError, match="different rooms"):
+        Compare([fig3_results[1], other])
+    with pytest.raises(ValueError, match="at least one"):
+        Compare([])
