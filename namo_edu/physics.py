@@ -41,9 +41,9 @@ from typing import Any
 import numpy as np
 import pymunk
 import shapely
-from pymunk._chipmunk import ffi, lib
 from shapely.geometry.base import BaseGeometry
 
+from . import _chipmunk
 from .model import (
     AREA_EPS,
     Frame,
@@ -69,9 +69,6 @@ _TYPE_FOR = {  # (is the pushed object, rests against a wall) -> collision type
 # Shape-filter categories.
 _CAT_SOLID, _CAT_TARGET, _CAT_REGION = 1, 2, 4
 _ALL = 0xFFFFFFFF
-_NO_HIT = ffi.new("cpShapeFilter *", (0, 0, 0))[0]
-_SOLID = ffi.new("cpShapeFilter *", (0, _CAT_SOLID, _ALL & ~_CAT_REGION))[0]
-_TARGET = ffi.new("cpShapeFilter *", (0, _CAT_SOLID | _CAT_TARGET, _ALL))[0]
 _REGION_FILTER = pymunk.ShapeFilter(categories=_CAT_REGION, mask=_CAT_TARGET)
 _IMPULSE_EPS = 1e-9  # a contact that transmits more than this (g·cm/s) is a collision
 _REST_DIST = 0.01  # an object this close to a wall at the start of a push rests against it
@@ -222,71 +219,16 @@ class World:
     def __init__(self, scenario: Scenario, settings: PhysicsSettings | None = None) -> None:
         self.scenario = scenario
         self.settings = s = settings or PhysicsSettings()
-        space = pymunk.Space()
-        space.iterations = s.iterations
-        space.collision_slop = s.collision_slop
-        space.collision_bias = s.collision_bias
-        x0, y0, x1, y1 = scenario.room
-        dim = max(1.0, math.sqrt(sum(o.area for o in scenario.obstacles) / max(1, len(scenario.obstacles))))
-        space.use_spatial_hash(dim, 200)
-        self.space = space
-        self._persistence = space.collision_persistence
-        static = space.static_body
-        thick = 10.0
-        walls = [
-            (x0 - thick, y0 - thick, x0, y1 + thick), (x1, y0 - thick, x1 + thick, y1 + thick),
-            (x0 - thick, y0 - thick, x1 + thick, y0), (x0 - thick, y1, x1 + thick, y1 + thick),
-        ]
-        for a, b, c, d in walls:
-            shape = pymunk.Poly(static, [(a, b), (c, b), (c, d), (a, d)])
-            shape.collision_type = _IMMOVABLE
-            shape.friction = s.contact_friction
-            space.add(shape)
+        self._cp = cp = _chipmunk.backend()
+        self.space = space = self._new_space()
+        self._persistence = int(space.collision_persistence)
+        self._add_walls()
+        self._movable = [o.movable for o in scenario.obstacles]
         self._bodies: list[pymunk.Body | None] = []
         self._shapes: list[pymunk.Poly] = []
-        self._joints: list[tuple[pymunk.PivotJoint, pymunk.GearJoint] | None] = []
         self._shape_index: dict[int, int] = {}
-        self._movable = [o.movable for o in scenario.obstacles]
-        for i, obstacle in enumerate(scenario.obstacles):
-            local = obstacle.local_vertices
-            if not obstacle.movable:
-                shape = pymunk.Poly(static, list(obstacle.vertices))
-                shape.collision_type = _IMMOVABLE
-                shape.friction = s.contact_friction
-                space.add(shape)
-                self._bodies.append(None)
-                self._joints.append(None)
-                self._shapes.append(shape)
-                continue
-            # Mass and moment set on the body, so its centre of gravity is exactly the
-            # origin of its frame: the friction pivot then acts on linear velocity only.
-            mass = s.density * obstacle.area
-            body = pymunk.Body(mass, pymunk.moment_for_poly(mass, list(local)))
-            shape = pymunk.Poly(body, list(local))
-            shape.friction = s.contact_friction
-            shape.collision_type = _OBJ
-            body.position = obstacle.centroid
-            space.add(body, shape)
-            pivot = pymunk.PivotJoint(static, body, (0, 0), (0, 0))
-            pivot.max_bias = 0.0
-            pivot.max_force = s.floor_friction * mass * s.gravity
-            gear = pymunk.GearJoint(static, body, 0.0, 1.0)
-            gear.max_bias = 0.0
-            gear.max_force = s.floor_friction * mass * s.gravity * _mean_radius(tuple(local))
-            space.add(pivot, gear)
-            self._bodies.append(body)
-            self._joints.append((pivot, gear))
-            self._shapes.append(shape)
-            self._shape_index[id(shape)] = i
-        lib.cpSpaceSetCurrentTimeStep(space._space, s.dt)
-        self._pusher = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        p = scenario.pusher
-        self._pusher_shape = pymunk.Poly.create_box(self._pusher, (p.depth, p.width))
-        self._pusher_shape.collision_type = _PUSHER
-        self._pusher_shape.friction = s.contact_friction
-        self._park = (x0 - 100.0, y0 - 100.0)
-        self._pusher.position = self._park
-        space.add(self._pusher, self._pusher_shape)
+        joints = [self._add_object(i) for i in range(len(scenario.obstacles))]
+        self._pusher, self._pusher_shape = self._add_pusher()
         self._types = [sh.collision_type for sh in self._shapes]
         self._radius = [
             max(math.hypot(x, y) for x, y in o.local_vertices) for o in scenario.obstacles
@@ -294,37 +236,116 @@ class World:
         self._geo_state: WorldState | None = None
         self._geo: tuple[list[tuple[Point, ...]], list[bool]] = ([], [])
         self._pushed = -1
-        self._hit_wall = False
-        self._first_blocker: int | None = None
-        self._touched: set[int] = set()
-        self._region_contacts = 0
+        self._arm(set(), 0.0)
         # Contact rule "stop" (design §1.1): see _on_stop_pre_solve.
         self._stop_rule = s.contact == "stop"
         self._driving = False  # the pusher is driving (not withdrawn yet)
         self._opening = False  # the first step of a push: contacts found are the start's
-        self._resting: set[int] = set()  # objects O_j touched when the push started
-        self._contact_stop: int | None = None  # the object O_j first touched ("stop")
-        self._unstick: list[tuple[float, float, float]] = []  # (normal, depth) to undo
-        self._push_dir = (1.0, 0.0)  # the push direction φ as a unit vector
-        self._pressed: int | None = None  # "stop": a resting object O_j set moving
         self._region: BaseGeometry | None = None
         self._region_shapes: list[pymunk.Poly] = []
+        self._cspace = cp.space_ref(space)
+        # The pusher is index len(objects): its shape is always flushed (_clean_up).
+        self._joint_refs = [cp.joints_ref(space, js) for js in joints]
+        self._body_refs = [None if b is None else cp.body_ref(b) for b in self._bodies] + [None]
+        self._shape_refs = [cp.shape_ref(sh) for sh in (*self._shapes, self._pusher_shape)]
         self._install_handlers()
+        self._no_hit = cp.shape_filter(0, 0)
+        self._solid = cp.shape_filter(_CAT_SOLID, _ALL & ~_CAT_REGION)
+        self._target = cp.shape_filter(_CAT_SOLID | _CAT_TARGET, _ALL)
         self._reset_filters()
-        self._cspace = space._space
-        self._joint_ptrs = [self._joint_reinit(i) for i in range(len(self._bodies))]
-        self._body_ptrs = [b._body if b is not None else None for b in self._bodies]
-        # The pusher is index len(objects) in the dirty set: it is always flushed.
-        self._shape_ptrs = [sh._shape for sh in self._shapes] + [self._pusher_shape._shape]
-        self._body_ptrs.append(None)
-        self._joint_ptrs.append([])
         self._base: WorldState | None = scenario.initial_state()
         self._poses = list(self._base.poses)
-        self._zero = ffi.new("cpVect *", (0.0, 0.0))[0]
         self._names = scenario.names
         self._last: tuple[WorldState, list[int]] | None = None
         self.steps_taken = 0
         """Steps of the last push (pushing and settling), for benchmarks."""
+
+    # ------------------------------------------------------------------ building
+
+    def _new_space(self) -> pymunk.Space:
+        """An empty space with the settings' solver parameters and a spatial hash."""
+        s, sc = self.settings, self.scenario
+        space = self._cp.new_space(s.dt)
+        space.iterations = s.iterations
+        space.collision_slop = s.collision_slop
+        space.collision_bias = s.collision_bias
+        dim = max(1.0, math.sqrt(sum(o.area for o in sc.obstacles) / max(1, len(sc.obstacles))))
+        space.use_spatial_hash(dim, 200)
+        return space
+
+    def _add_walls(self) -> None:
+        """The room's four walls: 10 cm thick static boxes around it."""
+        x0, y0, x1, y1 = self.scenario.room
+        thick = 10.0
+        walls = [
+            (x0 - thick, y0 - thick, x0, y1 + thick), (x1, y0 - thick, x1 + thick, y1 + thick),
+            (x0 - thick, y0 - thick, x1 + thick, y0), (x0 - thick, y1, x1 + thick, y1 + thick),
+        ]
+        for a, b, c, d in walls:
+            self._add_static([(a, b), (c, b), (c, d), (a, d)])
+
+    def _add_static(self, vertices: list[Point]) -> pymunk.Poly:
+        """A wall-like shape on the static body: it cannot be pushed (rule (1) of Sec. IV-B)."""
+        shape = pymunk.Poly(self.space.static_body, vertices)
+        shape.collision_type = _IMMOVABLE
+        shape.friction = self.settings.contact_friction
+        self.space.add(shape)
+        return shape
+
+    def _add_object(self, i: int) -> tuple[pymunk.Constraint, ...]:
+        """Object ``i``: a static shape if fixed, else a body with its floor friction joints."""
+        s, obstacle, space = self.settings, self.scenario.obstacles[i], self.space
+        if not obstacle.movable:
+            self._shapes.append(self._add_static(list(obstacle.vertices)))
+            self._bodies.append(None)
+            return ()
+        local = list(obstacle.local_vertices)
+        # Mass and moment set on the body, so its centre of gravity is exactly the
+        # origin of its frame: the friction pivot then acts on linear velocity only.
+        mass = s.density * obstacle.area
+        body = pymunk.Body(mass, pymunk.moment_for_poly(mass, local))
+        shape = pymunk.Poly(body, local)
+        shape.friction = s.contact_friction
+        shape.collision_type = _OBJ
+        body.position = obstacle.centroid
+        space.add(body, shape)
+        # Floor friction (design §1): Coulomb force μ·m·g, torque μ·g·∫r dm.
+        pivot = pymunk.PivotJoint(space.static_body, body, (0, 0), (0, 0))
+        pivot.max_bias = 0.0
+        pivot.max_force = s.floor_friction * mass * s.gravity
+        gear = pymunk.GearJoint(space.static_body, body, 0.0, 1.0)
+        gear.max_bias = 0.0
+        gear.max_force = s.floor_friction * mass * s.gravity * _mean_radius(tuple(local))
+        space.add(pivot, gear)
+        self._bodies.append(body)
+        self._shapes.append(shape)
+        self._shape_index[id(shape)] = i
+        return pivot, gear
+
+    def _add_pusher(self) -> tuple[pymunk.Body, pymunk.Poly]:
+        """The kinematic pusher ``O_g`` (Sec. V), parked outside the room."""
+        x0, y0, _, _ = self.scenario.room
+        p = self.scenario.pusher
+        pusher = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        shape = pymunk.Poly.create_box(pusher, (p.depth, p.width))
+        shape.collision_type = _PUSHER
+        shape.friction = self.settings.contact_friction
+        self._park = (x0 - 100.0, y0 - 100.0)
+        pusher.position = self._park
+        self.space.add(pusher, shape)
+        return pusher, shape
+
+    def _arm(self, touched: set[int], angle: float) -> None:
+        """Clear what the handlers record during a push; ``angle`` is its direction φ."""
+        self._hit_wall = False
+        self._first_blocker: int | None = None
+        self._touched = touched
+        self._region_contacts = 0
+        self._resting: set[int] = set()  # objects O_j touched when the push started
+        self._contact_stop: int | None = None  # the object O_j first touched ("stop")
+        self._unstick: list[tuple[float, float, float]] = []  # (normal, depth) to undo
+        self._push_dir = (math.cos(angle), math.sin(angle))  # the push direction φ as a unit vector
+        self._pressed: int | None = None  # "stop": a resting object O_j set moving
 
     # ------------------------------------------------------------------ handlers
 
@@ -488,18 +509,13 @@ class World:
             changed: Iterable[int] = self._last[1]
         else:
             changed = [i for i, t in enumerate(targets) if poses[i] is not t and poses[i] != t]
-        set_v, set_w = lib.cpBodySetVelocity, lib.cpBodySetAngularVelocity
-        set_a, set_p = lib.cpBodySetAngle, lib.cpBodySetPosition
-        zero = self._zero
+        place, refs = self._cp.place, self._body_refs
         for i in changed:
-            b = self._body_ptrs[i]
+            b = refs[i]
             if b is None:
                 continue
             target = targets[i]
-            set_v(b, zero)
-            set_w(b, 0.0)
-            set_a(b, target.theta)
-            set_p(b, (target.x, target.y))
+            place(b, target.x, target.y, target.theta)
             poses[i] = target
         self._base = state
         self._last = None
@@ -511,64 +527,33 @@ class World:
         their accumulated impulses, the joints' accumulated impulses, bias velocities.
         Every cached contact involves a body the push touched (or the pusher), so one step
         in which those touch nothing (collision persistence 1) drops them all; their
-        friction joints are re-initialised; their velocities and bias velocities zeroed;
+        friction joints are made as new; their velocities and bias velocities zeroed;
         and they are put back at their settled poses.
         """
-        cs = self._cspace
-        flushed = [self._shape_ptrs[i] for i in touched]
-        flushed.append(self._pusher_shape._shape)
-        set_filter = lib.cpShapeSetFilter
+        cp, cs, s = self._cp, self._cspace, self.settings
+        flushed = [self._shape_refs[i] for i in touched]
+        flushed.append(self._shape_refs[-1])  # the pusher's
         for sh in flushed:
-            set_filter(sh, _NO_HIT)
-        lib.cpSpaceSetCollisionPersistence(cs, 1)
-        lib.cpSpaceSetIterations(cs, 1)  # the dynamics of this step are thrown away
-        lib.cpSpaceStep(cs, self.settings.dt)
-        lib.cpSpaceSetIterations(cs, self.settings.iterations)
-        lib.cpSpaceSetCollisionPersistence(cs, self._persistence)
+            cp.set_filter(sh, self._no_hit)
+        cp.flush_step(cs, s.dt, s.iterations, self._persistence)  # its dynamics are thrown away
         for sh in flushed:
-            set_filter(sh, _SOLID)
+            cp.set_filter(sh, self._solid)
         if self._pushed >= 0:
-            set_filter(self._shape_ptrs[self._pushed], _TARGET)
-        remove, add = lib.cpSpaceRemoveConstraint, lib.cpSpaceAddConstraint
-        set_force, set_bias = lib.cpConstraintSetMaxForce, lib.cpConstraintSetMaxBias
-        zero = self._zero
+            cp.set_filter(self._shape_refs[self._pushed], self._target)
         for i in touched:
-            for c, init, args, force in self._joint_ptrs[i]:
-                remove(cs, c)
-                init(*args)  # a fresh joint: no accumulated impulse
-                set_force(c, force)
-                set_bias(c, 0.0)
-                add(cs, c)
-            b = self._body_ptrs[i]
+            cp.renew_joints(cs, self._joint_refs[i])
+            b = self._body_refs[i]
             if b is None:
                 continue
             pose = self._poses[i]
-            lib.cpBodyUpdatePosition(b, 0.0)  # clears the bias velocities
-            lib.cpBodySetVelocity(b, zero)
-            lib.cpBodySetAngularVelocity(b, 0.0)
-            lib.cpBodySetAngle(b, pose.theta)
-            lib.cpBodySetPosition(b, (pose.x, pose.y))
-
-    def _joint_reinit(self, i: int) -> list[tuple[Any, Any, tuple[Any, ...], float]]:
-        """(constraint, initialiser, its arguments, max force) for body i's friction joints."""
-        body, joints = self._bodies[i], self._joints[i]
-        if body is None or joints is None:
-            return []
-        static, b = self.space.static_body._body, body._body
-        zero = ffi.new("cpVect *", (0.0, 0.0))[0]
-        pivot, gear = joints
-        return [
-            (pivot._constraint, lib.cpPivotJointInit,
-             (ffi.cast("cpPivotJoint *", pivot._constraint), static, b, zero, zero), pivot.max_force),
-            (gear._constraint, lib.cpGearJointInit,
-             (ffi.cast("cpGearJoint *", gear._constraint), static, b, 0.0, 1.0), gear.max_force),
-        ]
+            cp.halt(b)
+            cp.place(b, pose.x, pose.y, pose.theta)
 
     def _reset_filters(self) -> None:
-        for sh, body in zip(self._shapes, self._bodies, strict=True):
+        """Every movable object and the pusher: solid, blind to the region's sensors."""
+        for ref, body in zip(self._shape_refs, (*self._bodies, self._pusher), strict=True):
             if body is not None:
-                lib.cpShapeSetFilter(sh._shape, _SOLID)
-        lib.cpShapeSetFilter(self._pusher_shape._shape, _SOLID)
+                self._cp.set_filter(ref, self._solid)
 
     def settle(self, state: WorldState, steps: int = 60) -> WorldState:
         """Step ``state`` with no pusher for ``steps`` steps and return where bodies are.
@@ -589,14 +574,14 @@ class World:
             The poses after ``steps`` steps.
         """
         self.restore(state)
+        cp = self._cp
         for _ in range(steps):
-            lib.cpSpaceStep(self._cspace, self.settings.dt)
+            cp.step(self._cspace, self.settings.dt)
         moved = []
-        for i, b in enumerate(self._body_ptrs[: len(self._shapes)]):
+        for i, b in enumerate(self._body_refs[: len(self._shapes)]):
             if b is None:
                 continue
-            p = lib.cpBodyGetPosition(b)
-            pose = Pose(p.x, p.y, lib.cpBodyGetAngle(b))
+            pose = Pose(*cp.pose(b))
             if pose != self._poses[i]:
                 moved.append(i)
             self._poses[i] = pose
@@ -707,32 +692,47 @@ class World:
             distance cap is not positive. A fixed object is not an error: its push is
             ``infeasible``.
         """
-        s = self.settings
+        j, cap = self._checked(push)
+        self.steps_taken = 0
+        if not self._movable[j]:
+            return PushOutcome(push, "infeasible", 0.0, state, None, ())
+        polys, resting = self._geometry(state)
+        if region is not None and not _overlaps(polys[j], region):
+            return PushOutcome(push, "cleared", 0.0, state, None, ())  # Sec. IV-B (2) holds already
+        start = self._place(state, j, push.angle, polys)
+        if start is None:
+            return PushOutcome(push, "infeasible", 0.0, state, None, ())
+        self._load(state, j, region, resting, start)
+        status, distance, frames = self._drive(start, cap, region)
+        self._settle()
+        return self._read(state, push, status, distance, frames)
+
+    def _checked(self, push: Push) -> tuple[int, float | None]:
+        """The pushed object's index and the push's cap (None: no rule (3)); PushError if wrong."""
         sc = self.scenario
         try:
             j = sc.index(push.object)
         except KeyError:
             raise PushError("push", "object", f"no object named {push.object!r} in {sc.name!r}") from None
-        cap = s.max_distance if push.max_distance is None else push.max_distance
+        cap = self.settings.max_distance if push.max_distance is None else push.max_distance
         if cap is not None and not cap > 0:  # NaN too
             raise PushError("push", "distance", f"must be positive (math.inf: no cap), got {cap!r}")
         if cap == math.inf:
             cap = None  # no rule (3): design §1.1, reading "push cap = none"
         if not math.isfinite(push.angle):
             raise PushError("push", "angle", f"must be finite, got {push.angle!r}")
-        self.steps_taken = 0
-        if not self._movable[j]:
-            return PushOutcome(push, "infeasible", 0.0, state, None, ())
-        polys, resting = self._geometry(state)
-        if region is not None and not _overlaps(polys[j], region):
-            return PushOutcome(push, "cleared", 0.0, state, None, ())
+        return j, cap
 
-        # Sec. V: place O_g at the centre of mass of O_j oriented φ, back off along φ − π.
-        phi = push.angle
+    # Phase 1, place: where the pusher starts.
+    def _place(self, state: WorldState, j: int, phi: float, polys: Sequence[Sequence[Point]]) -> Pose | None:
+        """The pusher's start behind ``O_j`` for a push along φ, or None if it is infeasible."""
+        sc = self.scenario
+        # Sec. V: place O_g at the centre of mass of O_j oriented φ, back off along φ − π
+        # until it no longer overlaps O_j.
         com = state.poses[j]
         pusher_len, pusher_wid = sc.pusher.depth, sc.pusher.width
         back = backoff_distance(polys[j], (com.x, com.y), phi, pusher_len, pusher_wid)
-        back += s.backoff_gap
+        back += self.settings.backoff_gap
         ux, uy = math.cos(phi), math.sin(phi)
         start = Pose(com.x - ux * back, com.y - uy * back, phi)
         pusher_poly = rectangle(start, pusher_len, pusher_wid)
@@ -744,27 +744,36 @@ class World:
             and polygons_overlap(pusher_poly, polys[k])
             for k, p in enumerate(state.poses)
         ):
-            return PushOutcome(push, "infeasible", 0.0, state, None, ())
+            return None  # it then overlaps another object or leaves the room: infeasible
+        return start
 
+    def _load(self, state: WorldState, j: int, region: BaseGeometry | None,
+              resting: Sequence[bool], start: Pose) -> None:
+        """Put the push into the space: ``state``, the region's sensors, the pusher at ``start``."""
         self.restore(state)
         self._set_region(region)
         self._prepare_types(j, resting)
-        self._hit_wall = False
-        self._first_blocker = None
-        self._touched = {j}
-        self._region_contacts = 0
-        self._contact_stop = None
-        self._resting = set()
-        self._unstick = []
-        self._push_dir = (math.cos(push.angle), math.sin(push.angle))
-        self._pressed = None
-
+        self._arm({j}, start.theta)
+        ux, uy = self._push_dir
+        speed = self.settings.speed  # Sec. III: the constant velocity ε
         pusher = self._pusher
-        pusher.angle = phi
+        pusher.angle = start.theta
         pusher.position = (start.x, start.y)
-        pusher.velocity = (ux * s.speed, uy * s.speed)
+        pusher.velocity = (ux * speed, uy * speed)
+
+    # Phase 2, drive: the termination rules.
+    def _drive(self, start: Pose, cap: float | None,
+               region: BaseGeometry | None) -> tuple[PushStatus, float, list[Frame]]:
+        """Drive the pusher along φ until a termination rule ends the push.
+
+        Returns the status, the pusher's travel (cm) and the animation frames so far;
+        :attr:`steps_taken` is the number of steps driven.
+        """
+        s, step = self.settings, self._cp.step
+        ux, uy = self._push_dir
         step_len = s.speed * s.dt
         limit = self.safety_limit if cap is None else cap
+        # Termination (3), ours (design §1.1): the distance cap, or the safety limit.
         n_max = max(1, math.ceil(limit / step_len - 1e-9))
         frames: list[Frame] = [self._frame(0.0, start)]
         status: PushStatus = "capped"
@@ -772,56 +781,63 @@ class World:
         cspace, dt = self._cspace, s.dt
         self._driving = self._opening = True
         while n < n_max:
-            lib.cpSpaceStep(cspace, dt)  # Space.step without pymunk's add/remove queue
+            step(cspace, dt)  # Space.step without pymunk's add/remove queue
             n += 1
             self._opening = False
             if self._hit_wall:
-                status = "blocked"  # Sec. IV-B: termination (1)
+                status = "blocked"  # Sec. IV-B: termination (1), a wall or an unpushable object
                 break
             if self._stop_rule and self._resting and self._contact_stop is None:
                 self._resting_moved()
             if self._contact_stop is not None:
-                status = "blocked"  # contact rule "stop" (design §1.1): O_j touched an object
+                status = "blocked"  # contact rule "stop" (design §1.1; Sec. IV-B): O_j touched an object
                 break
             if region is not None and self._region_contacts <= 0:
                 status = "cleared"  # Sec. IV-B: termination (2), O_j ∩ footprint = ∅
                 break
             if n % s.frame_every == 0:
                 d = n * step_len
-                frames.append(self._frame(n * s.dt, Pose(start.x + ux * d, start.y + uy * d, phi)))
+                frames.append(self._frame(n * s.dt, Pose(start.x + ux * d, start.y + uy * d, start.theta)))
         self._driving = False
-        if self._contact_stop is not None:
-            # Contact rule "stop": O_j comes to rest just touching the blocking object —
-            # out of the overlap the last step made, not sliding on into it.
-            body = self._body_ptrs[j]
-            p = lib.cpBodyGetPosition(body)
-            px, py = p.x, p.y
-            for nx, ny, depth in self._unstick:
-                px, py = px - nx * depth, py - ny * depth
-            lib.cpBodyUpdatePosition(body, 0.0)  # clears the bias velocities
-            lib.cpBodySetVelocity(body, self._zero)
-            lib.cpBodySetAngularVelocity(body, 0.0)
-            lib.cpBodySetPosition(body, (px, py))
-            if self._pressed is not None:  # drop what the pressed contact gave the other object
-                other = self._body_ptrs[self._pressed]
-                lib.cpBodyUpdatePosition(other, 0.0)
-                lib.cpBodySetVelocity(other, self._zero)
-                lib.cpBodySetAngularVelocity(other, 0.0)
-        distance = min(limit, n * step_len)
-        if self._unstick:  # the pusher's travel when O_j touched the blocking object
-            distance = max(0.0, distance - sum(depth * max(0.0, nx * ux + ny * uy)
-                                               for nx, ny, depth in self._unstick))
-        end_pusher = Pose(start.x + ux * distance, start.y + uy * distance, phi)
+        self.steps_taken = n
+        distance = self._travel(min(limit, n * step_len))
         if frames[-1].t != n * s.dt:  # a capped push may have just recorded this step
-            frames.append(self._frame(n * s.dt, end_pusher))
+            end = Pose(start.x + ux * distance, start.y + uy * distance, start.theta)
+            frames.append(self._frame(n * s.dt, end))
+        return status, distance, frames
 
-        # Withdraw the pusher and let every body come to rest (the paper's condition 3).
-        pusher.velocity = (0.0, 0.0)
-        pusher.position = self._park
+    def _travel(self, driven: float) -> float:
+        """The pusher's travel (cm) after driving ``driven``; "stop": ``O_j`` left at the contact.
+
+        Contact rule "stop" (design §1.1): ``O_j`` comes to rest just touching the blocking
+        object — out of the overlap the last step made, not sliding on into it — and the
+        travel is the pusher's when it touched.
+        """
+        if self._contact_stop is None:
+            return driven
+        cp, body = self._cp, self._body_refs[self._pushed]
+        px, py, _ = cp.pose(body)
+        for nx, ny, depth in self._unstick:
+            px, py = px - nx * depth, py - ny * depth
+        cp.halt(body)
+        cp.move_to(body, px, py)
+        if self._pressed is not None:  # drop what the pressed contact gave the other object
+            cp.halt(self._body_refs[self._pressed])
+        if not self._unstick:
+            return driven
+        ux, uy = self._push_dir
+        return max(0.0, driven - sum(depth * max(0.0, nx * ux + ny * uy) for nx, ny, depth in self._unstick))
+
+    # Phase 3, settle: the paper's condition 3.
+    def _settle(self) -> None:
+        """Withdraw the pusher and step until every touched body is at rest (Sec. III, condition 3)."""
+        s, step, cspace = self.settings, self._cp.step, self._cspace
+        self._pusher.velocity = (0.0, 0.0)
+        self._pusher.position = self._park
         settled = 0
         touched_bodies = [self._bodies[i] for i in sorted(self._touched)]
         while settled < s.settle_steps:
-            lib.cpSpaceStep(cspace, dt)
+            step(cspace, s.dt)
             settled += 1
             if settled >= self._persistence and all(
                 b is None or (b.velocity.length < s.still_speed
@@ -829,19 +845,22 @@ class World:
                 for b in touched_bodies
             ) and self._max_penetration(touched_bodies) <= s.max_penetration:
                 break
-        self.steps_taken = n + settled
+        self.steps_taken += settled
 
+    # Phase 4, read: the outcome.
+    def _read(self, state: WorldState, push: Push, status: PushStatus, distance: float,
+              frames: list[Frame]) -> PushOutcome:
+        """The push's outcome: the settled state, the objects moved, the blocking object."""
+        s, sc, pose_of = self.settings, self.scenario, self._cp.pose
         poses = self._poses
         moved = []
         touched = sorted(self._touched)
+        tol = s.moved_tolerance
         for i in touched:
-            b = self._body_ptrs[i]
+            b = self._body_refs[i]
             if b is None:
                 continue
-            p = lib.cpBodyGetPosition(b)
-            new = Pose(p.x, p.y, lib.cpBodyGetAngle(b))
-            old = state.poses[i]
-            tol = s.moved_tolerance
+            new, old = Pose(*pose_of(b)), state.poses[i]
             if abs(new.x - old.x) > tol or abs(new.y - old.y) > tol or abs(new.theta - old.theta) > tol:
                 moved.append(sc.obstacles[i].name)
             poses[i] = new
@@ -850,6 +869,7 @@ class World:
         self._base = result
         self._last = (state, touched)
         frames.append(self._frame(self.steps_taken * s.dt, None))
+        # Sec. IV-B: "the first blocking object O_j" is returned to the planner.
         blocking: str | None = None
         if self._contact_stop is not None:
             blocking = sc.obstacles[self._contact_stop].name
@@ -859,14 +879,12 @@ class World:
             blocking = "wall"
         return PushOutcome(push, status, distance, result, blocking, tuple(moved), tuple(frames))
 
-    @staticmethod
-    def _max_penetration(bodies: Sequence[pymunk.Body | None]) -> float:
+    def _max_penetration(self, bodies: Sequence[pymunk.Body | None]) -> float:
         deepest = [0.0]
+        depth = self._cp.depth
 
         def visit(arbiter: pymunk.Arbiter) -> None:
-            a = arbiter._arbiter
-            for k in range(lib.cpArbiterGetCount(a)):
-                deepest[0] = max(deepest[0], -lib.cpArbiterGetDepth(a, k))
+            deepest[0] = max(deepest[0], depth(arbiter))
 
         for body in bodies:
             if body is not None:
@@ -874,14 +892,9 @@ class World:
         return deepest[0]
 
     def _frame(self, t: float, pusher: Pose | None) -> Frame:
-        out = []
-        get_p, get_a, names, ptrs = lib.cpBodyGetPosition, lib.cpBodyGetAngle, self._names, self._body_ptrs
-        for i in sorted(self._touched):
-            b = ptrs[i]
-            if b is not None:
-                p = get_p(b)
-                out.append((names[i], Pose(p.x, p.y, get_a(b))))
-        return Frame(t, pusher, tuple(out))
+        pose_of, names, refs = self._cp.pose, self._names, self._body_refs
+        out = tuple((names[i], Pose(*pose_of(refs[i]))) for i in sorted(self._touched) if refs[i] is not None)
+        return Frame(t, pusher, out)
 
     def _geometry(self, state: WorldState) -> tuple[list[tuple[Point, ...]], list[bool]]:
         """Object polygons at ``state`` and which objects rest against a wall (cached)."""
@@ -906,13 +919,14 @@ class World:
         An object already touching a wall counts as colliding with it (rule 1) only once
         the contact carries force, so a push never stops on a contact it did not make.
         """
-        for i, shape in enumerate(self._shapes):
-            if not self._movable[i]:
+        for i, movable in enumerate(self._movable):
+            if not movable:
                 continue
             want = _TYPE_FOR[(i == j, resting[i])]
             if self._types[i] != want:
-                lib.cpShapeSetCollisionType(shape._shape, want)
-                lib.cpShapeSetFilter(shape._shape, _TARGET if i == j else _SOLID)
+                ref = self._shape_refs[i]
+                self._cp.set_collision_type(ref, want)
+                self._cp.set_filter(ref, self._target if i == j else self._solid)
                 self._types[i] = want
         self._pushed = j
 
