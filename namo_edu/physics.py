@@ -1,9 +1,9 @@
-"""Physics: the only module that imports pymunk.
+"""Physics: with its Chipmunk shim :mod:`namo_edu._chipmunk`, the only module that imports pymunk.
 
 A :class:`World` is one live pymunk space for a scenario: the room's walls, every object
 as a body with top-down floor friction, and the 1 × 4 cm kinematic pusher ``O_g``.
 :meth:`World.simulate_push` performs the paper's linear push ``u = (O_j, φ, d)``
-(Sec. III and V):
+(Sec. III and V), in four phases (``_place``, ``_drive``, ``_settle``, ``_read``):
 
 * the pusher is placed at the centre of mass of ``O_j`` oriented φ and backed off along
   φ − π until it no longer overlaps ``O_j``; if it then overlaps another object or a wall,
@@ -26,8 +26,10 @@ Floor friction (design §1): every body is tied to the static body by a ``PivotJ
 
 Determinism: a state is restored into the same live space in place, and the outcome of a
 push depends on its inputs only, bit for bit. Chipmunk keeps hidden solver state between
-steps (cached contact impulses, constraint impulses, bias velocities); :meth:`World.restore`
-clears exactly that state for the bodies that took part in the last push.
+steps (cached contact impulses, constraint impulses, bias velocities); after each push
+the world clears exactly that state for the bodies that took part in it, through
+:mod:`namo_edu._chipmunk` — Chipmunk's C functions, or pymunk's public API where those are
+unusable (or ``NAMO_EDU_PURE_PYMUNK=1``), with the same outcomes bit for bit.
 """
 
 from __future__ import annotations
