@@ -1,14 +1,18 @@
-"""RRT-Connect in SE(2), written here (Kuffner & LaValle 2000; paper Sec. IV-A).
+"""RRT-Connect, written here (Kuffner & LaValle 2000; paper Sec. IV-A).
 
-Two trees grow from the start and the goal. Each iteration samples a configuration
-uniformly in the room, **extends** one tree one step towards it, then **connects** the other
-tree to the new node (extending until it reaches it or is trapped); then the trees swap.
-When they meet, the path runs from the start through the meeting point to the goal.
+Two trees grow from the start and the goal. Each iteration samples a configuration,
+**extends** one tree one step towards it, then **connects** the other tree to the new node
+(extending until it reaches it or is trapped); then the trees swap. When they meet, the
+path runs from the start through the meeting point to the goal.
 
-The planner knows nothing of the world: it takes ``collision_fn(poses (N, 3)) -> (N,)``
-booleans, checked for a whole edge at once at a fixed resolution. Distances use a
-weighted SE(2) metric: ``√(dx² + dy² + (w·dθ)²)``, ``w`` the robot's half-length, so a
-turn counts as the arc its front end travels.
+The planner knows nothing of the world, nor of SE(2) (caelan/motion-planners' style): it
+takes ``sample_fn() -> q``, ``distance_fn(nodes (N, 3), q) -> (N,)`` (only compared, to
+find the nearest node), ``extend_fn(near, q, max_edges) -> Stretch`` (the way from a node
+towards ``q``, cut into edges) and ``collision_fn(poses (N, 3)) -> (N,)`` booleans, a whole
+stretch checked at once. By default they are the SE(2) ones built from :mod:`namo_edu.se2`:
+uniform samples in the room, the weighted metric ``√(dx² + dy² + (w·dθ)²)`` (``w`` the
+robot's half-length, so a turn counts as the arc its front end travels), straight edges
+of one ``step`` checked every ``resolution``.
 
 :func:`shrinking_rrt` wraps it as the paper does: full size first, then the body's area
 ×0.9 per attempt (both sides ×√0.9), and a point robot last (Sec. IV-A). Every attempt is
@@ -25,34 +29,20 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from . import se2
 from .model import Pose
+from .se2 import interpolate as interpolate  # re-exported: rrt.interpolate, rrt.wrap stay importable
+from .se2 import wrap as wrap
 
 CollisionFn = Callable[[NDArray[np.float64]], NDArray[np.bool_]]
 #: ``edge_fn(poses, group) -> int``: the first group of ``group`` consecutive poses (an edge)
 #: holding a pose in collision, or −1 (e.g. :meth:`namo_edu.geometry.CollisionChecker.first_hit`).
 EdgeFn = Callable[[NDArray[np.float64], int], int]
+#: ``distance_fn(nodes (N, 3), q) -> (N,)``: how far each node is from ``q``; only compared.
+DistanceFn = Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]]
+#: ``sample_fn() -> q``: the next random configuration.
+SampleFn = Callable[[], NDArray[np.float64]]
 Bounds = tuple[float, float, float, float]
-
-
-def wrap(a: NDArray[np.float64] | float) -> NDArray[np.float64]:
-    """Angles wrapped into [−π, π).
-
-    Parameters
-    ----------
-    a
-        An angle or an array of angles (rad).
-
-    Returns
-    -------
-    numpy.ndarray
-        The wrapped angles, same shape (0-d for a number).
-
-    Examples
-    --------
-    >>> float(wrap(3 * math.pi / 2)) == -math.pi / 2
-    True
-    """
-    return np.asarray((np.asarray(a) + math.pi) % (2 * math.pi) - math.pi, dtype=np.float64)
 
 
 class Tree:
@@ -115,8 +105,10 @@ class Tree:
         self.n += 1
         return self.n - 1
 
-    def nearest(self, q: NDArray[np.float64], w: float) -> int:
-        """The node nearest ``q`` in the weighted SE(2) metric √(dx² + dy² + (w·dθ)²).
+    def nearest(
+        self, q: NDArray[np.float64], w: float = 1.0, *, distance_fn: DistanceFn | None = None,
+    ) -> int:
+        """The node nearest ``q``: in the weighted SE(2) metric √(dx² + dy² + (w·dθ)²), or by ``distance_fn``.
 
         Parameters
         ----------
@@ -124,15 +116,17 @@ class Tree:
             A pose ``(x, y, theta)``.
         w
             The metric's weight on the heading difference (cm/rad).
+        distance_fn
+            ``(nodes (N, 3), q) -> (N,)`` values to compare instead of the metric.
 
         Returns
         -------
         int
             The nearest node's index (the first, on a tie).
         """
-        d = self.q[: self.n] - q
-        d[:, 2] = ((d[:, 2] + math.pi) % (2 * math.pi) - math.pi) * w
-        return int(np.argmin(np.einsum("ij,ij->i", d, d)))
+        nodes = self.q[: self.n]
+        d = se2.squared_distances(nodes, q, w) if distance_fn is None else distance_fn(nodes, q)
+        return int(np.argmin(d))
 
     def branch(self, i: int) -> list[NDArray[np.float64]]:
         """Poses from the root to node ``i``.
@@ -192,7 +186,8 @@ class RRTResult:
     events
         In order: ``("extend", side)`` and ``("connect", side)`` for each step, side 0 for
         the start tree and 1 for the goal tree; ``("rejected", iteration)`` when
-        ``path_fn`` refused a path; ``("met", iteration)`` when the trees met.
+        ``path_fn`` refused a path; ``("met", iteration)`` when the trees met. The sides
+        show the trees swap: iteration ``i`` extends side ``(i − 1) mod 2``.
     """
 
     success: bool
@@ -207,55 +202,149 @@ class RRTResult:
     events: list[tuple[str, int]] = field(default_factory=list)
 
 
-def interpolate(
-    a: NDArray[np.float64], b: NDArray[np.float64], w: float, resolution: float
-) -> NDArray[np.float64]:
-    """Poses from a to b (both included) at most ``resolution`` apart in the metric.
-
-    The heading turns the short way round.
+@dataclass(frozen=True)
+class Stretch:
+    """The way from a tree node towards a target, cut into edges: what ``extend_fn`` returns.
 
     Parameters
     ----------
-    a, b
-        Poses ``(x, y, theta)``.
-    w
-        The metric's weight on the heading difference (cm/rad).
-    resolution
-        The largest step in the metric.
+    nodes
+        ``(k, 3)``: the pose each edge ends at, in order; each becomes a tree node if its
+        edge, and every edge before it, is free.
+    poses
+        ``(m, 3)``: the poses to check, edge by edge (the start node excluded, each edge's
+        end included); pose ``h`` lies on edge ``min(h // per, k − 1)``.
+    per
+        The number of poses of each full edge (the last edge may have fewer).
+    reaches
+        True when the last node is the target itself.
+    """
+
+    nodes: NDArray[np.float64]
+    poses: NDArray[np.float64]
+    per: int
+    reaches: bool
+
+
+#: ``extend_fn(near, q, max_edges) -> Stretch``: from node ``near`` towards ``q``, at most
+#: ``max_edges`` edges (0: as many as it takes to reach ``q``).
+ExtendFn = Callable[[NDArray[np.float64], NDArray[np.float64], int], Stretch]
+
+
+def se2_distance_fn(weight: float) -> DistanceFn:
+    """The SE(2) metric as a ``distance_fn``: the squared distances :func:`se2.squared_distances`.
+
+    Squares order nodes as the distances do, without a square root per node.
+
+    Parameters
+    ----------
+    weight
+        ``w`` in √(dx² + dy² + (w·dθ)²) (cm/rad).
 
     Returns
     -------
-    numpy.ndarray
-        ``(k, 3)`` poses, evenly spaced, headings in [−π, π).
+    DistanceFn
+        ``(nodes (N, 3), q) -> (N,)``.
 
     Examples
     --------
-    >>> interpolate(np.array([0.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]), 1.0, 0.25)[:, 0]
-    array([0.  , 0.25, 0.5 , 0.75, 1.  ])
-    >>> len(interpolate(np.array([0.0, 0.0, 3.0]), np.array([0.0, 0.0, -3.0]), 1.0, 0.1))
-    4
+    >>> se2_distance_fn(2.0)(np.array([[3.0, 0.0, 0.0], [0.0, 0.0, 1.0]]), np.zeros(3)).tolist()
+    [9.0, 4.0]
     """
-    d = b - a
-    d[2] = _wrap1(float(d[2]))
-    dist = math.sqrt(d[0] ** 2 + d[1] ** 2 + (w * d[2]) ** 2)
-    n = max(1, math.ceil(dist / resolution))
-    t = (np.arange(n + 1, dtype=np.float64) / n)[:, None]
-    out = a + t * d
-    out[:, 2] = (out[:, 2] + math.pi) % (2 * math.pi) - math.pi
-    return out
+    return lambda qs, q: se2.squared_distances(qs, q, weight)
 
 
-def _wrap1(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
+class UniformSampleFn:
+    """A ``sample_fn``: poses uniform in the room, θ uniform in [−π, π), drawn a block at a time.
+
+    Parameters
+    ----------
+    bounds
+        ``(xmin, ymin, xmax, ymax)`` of the positions.
+    rng
+        The random generator; ``block`` samples (3 numbers each) are drawn at once.
+    block
+        The samples drawn per call of ``rng.random``.
+
+    Examples
+    --------
+    >>> sample = UniformSampleFn((0.0, 0.0, 10.0, 2.0), np.random.default_rng(0))
+    >>> q = sample()
+    >>> bool(0 <= q[0] <= 10 and 0 <= q[1] <= 2 and -math.pi <= q[2] < math.pi)
+    True
+    """
+
+    def __init__(self, bounds: Bounds, rng: np.random.Generator, block: int = 256) -> None:
+        x0, y0, x1, y1 = bounds
+        self.lo = np.array([x0, y0, -math.pi])
+        self.span: NDArray[np.float64] = np.array([x1, y1, math.pi]) - self.lo
+        self.rng, self.block = rng, block
+        self.samples: NDArray[np.float64] = np.empty((0, 3))
+        self.drawn = 0
+
+    def __call__(self) -> NDArray[np.float64]:
+        """The next sample.
+
+        Returns
+        -------
+        numpy.ndarray
+            A pose ``(x, y, theta)`` (a copy).
+        """
+        k = self.drawn % self.block
+        if k == 0:
+            self.samples = self.lo + self.span * self.rng.random((self.block, 3))
+        self.drawn += 1
+        q: NDArray[np.float64] = self.samples[k].copy()
+        return q
+
+
+def se2_extend_fn(weight: float, step: float, resolution: float) -> ExtendFn:
+    """Straight SE(2) edges of ``step`` in the metric, checked at most ``resolution`` apart.
+
+    Parameters
+    ----------
+    weight
+        ``w`` in √(dx² + dy² + (w·dθ)²) (cm/rad).
+    step
+        The longest edge.
+    resolution
+        The largest gap between two checked poses, in the metric.
+
+    Returns
+    -------
+    ExtendFn
+        ``(near, q, max_edges) -> Stretch``; the heading turns the short way round.
+
+    Examples
+    --------
+    >>> s = se2_extend_fn(1.0, 1.0, 0.5)(np.zeros(3), np.array([2.5, 0.0, 0.0]), 0)
+    >>> s.nodes[:, 0].tolist(), s.poses[:, 0].tolist(), s.per, s.reaches
+    ([1.0, 2.0, 2.5], [0.5, 1.0, 1.5, 2.0, 2.5], 2, True)
+    """
+
+    def extend(near: NDArray[np.float64], q: NDArray[np.float64], max_edges: int) -> Stretch:
+        d = se2.difference(near, q)
+        ends, t, per = _stretch(se2.norm(d, weight), step, resolution, max_edges)
+        poses = near + t[:, None] * d  # headings unwrapped: the check needs only their sines and cosines
+        nodes = near + np.asarray(ends)[:, None] * d
+        nodes[:, 2] = se2.wrap(nodes[:, 2])
+        reaches = ends[-1] >= 1.0
+        if reaches:
+            nodes[-1] = q
+        return Stretch(nodes, poses, per, reaches)
+
+    return extend
 
 
 def plan_path(
-    start: Pose, goal: Pose, *, collision_fn: CollisionFn, bounds: Bounds,
-    rng: np.random.Generator, weight: float = 1.0, step: float = 1.0, resolution: float = 0.1,
+    start: Pose, goal: Pose, *, collision_fn: CollisionFn, rng: np.random.Generator,
+    bounds: Bounds | None = None, sample_fn: SampleFn | None = None,
+    distance_fn: DistanceFn | None = None, extend_fn: ExtendFn | None = None,
+    weight: float = 1.0, step: float = 1.0, resolution: float = 0.1,
     max_iterations: int = 5000, time_limit: float = 10.0, shortcut: int = 0,
     path_fn: Callable[[NDArray[np.float64]], bool] | None = None, edge_fn: EdgeFn | None = None,
 ) -> RRTResult:
-    """RRT-Connect between two SE(2) poses (Kuffner & LaValle 2000; paper Sec. IV-A).
+    """RRT-Connect between two poses (Kuffner & LaValle 2000, Fig. 3; paper Sec. IV-A).
 
     Parameters
     ----------
@@ -265,8 +354,19 @@ def plan_path(
         The goal pose: the root of the goal tree.
     collision_fn
         ``poses (N, 3) -> (N,)`` booleans, True where the robot collides.
+    rng
+        The random generator of the samples (and shortcuts): same seed, same trees.
     bounds
-        (xmin, ymin, xmax, ymax) for uniform position samples; θ is uniform in [−π, π).
+        (xmin, ymin, xmax, ymax) for the default ``sample_fn``.
+    sample_fn
+        ``() -> q``: the random configurations; by default :class:`UniformSampleFn` in
+        ``bounds`` (θ uniform in [−π, π)).
+    distance_fn
+        ``(nodes (N, 3), q) -> (N,)``, compared to find the node nearest ``q``; by default
+        :func:`se2_distance_fn` of ``weight``.
+    extend_fn
+        ``(near, q, max_edges) -> Stretch``: the edges from ``near`` towards ``q``; by default
+        :func:`se2_extend_fn` of ``weight``, ``step`` and ``resolution``.
     weight
         ``w`` in the metric √(dx² + dy² + (w·dθ)²).
     step
@@ -277,7 +377,8 @@ def plan_path(
     max_iterations, time_limit
         The budget; running out ends the search with ``success=False`` and a reason.
     shortcut
-        Shortcut attempts on the found path (0 = none).
+        Shortcut attempts on the found path (0 = none); a shortcut is a straight SE(2) edge
+        (:func:`namo_edu.se2.interpolate`).
     path_fn
         A last check of a whole path (poses (N, 3) → acceptable), e.g. a denser collision
         check than the edges get; a path it rejects is dropped and the search goes on.
@@ -287,13 +388,16 @@ def plan_path(
         ``collision_fn``; by default it calls ``collision_fn`` on growing chunks of poses
         and stops at the first hit (:func:`first_hit`). A faster one may settle an edge
         without an exact answer for every pose.
-    rng
-        The random generator of the samples (and shortcuts): same seed, same trees.
 
     Returns
     -------
     RRTResult
         Success or the reason for failure, the path, both trees and the counts.
+
+    Raises
+    ------
+    ValueError
+        When neither ``bounds`` nor ``sample_fn`` is given.
 
     Examples
     --------
@@ -305,100 +409,119 @@ def plan_path(
     >>> res.success, res.path[0], res.path[-1]
     (True, Pose(x=1.0, y=1.0, theta=0.0), Pose(x=9.0, y=1.0, theta=0.0))
     """
-    t0 = time.perf_counter()
-    qs = np.array([start.x, start.y, start.theta], dtype=float)
-    qg = np.array([goal.x, goal.y, goal.theta], dtype=float)
-    checks = 0
-    ends = collision_fn(np.stack([qs, qg]))
-    checks += 2
-    ta, tb = Tree(qs), Tree(qg)
-    events: list[tuple[str, int]] = []
-    if ends[0] or ends[1]:
-        which = "start" if ends[0] else "goal"
-        return RRTResult(False, f"the {which} pose is in collision", (), ta, tb, None, 0, checks,
-                         time.perf_counter() - t0, events)
-    x0, y0, x1, y1 = bounds
-    check_edges: EdgeFn = edge_fn or (lambda poses, group: _first_edge(collision_fn, poses, group))
-
-    def grow(tree: Tree, q: NDArray[np.float64], connect: bool) -> tuple[str, int]:
-        """EXTEND (one step towards q) or CONNECT (steps until q is reached or trapped).
-
-        The stretch from the nearest node towards ``q`` is checked in one go, edge by edge
-        at most ``resolution`` apart, stopping at the first pose in collision; CONNECT adds
-        a node at the end of every edge before it, EXTEND only one edge, and only if free.
-        """
-        nonlocal checks
-        i = tree.nearest(q, weight)
-        near = tree.q[i]
-        d = q - near
-        d[2] = _wrap1(float(d[2]))
-        dist = math.sqrt(d[0] ** 2 + d[1] ** 2 + (weight * d[2]) ** 2)
-        ends, t, per = _stretch(dist, step, resolution, 0 if connect else 1)
-        poses = near + t[:, None] * d  # headings unwrapped: the check needs only their sines and cosines
-        hit = check_edges(poses, per)
-        checks += len(poses) if hit < 0 else min(len(poses), (hit + 1) * per)
-        free_edges = len(ends) if hit < 0 else min(hit, len(ends) - 1)
-        j = i
-        for e in range(free_edges):
-            j = tree.add(q.copy() if ends[e] >= 1.0 else _pose_at(near, d, ends[e]), j)
-        if free_edges and ends[free_edges - 1] >= 1.0:
-            return "reached", j
-        if free_edges == 0:
-            return "trapped", -1
-        return ("trapped" if connect else "advanced"), j
-
-    lo = np.array([x0, y0, -math.pi])
-    span = np.array([x1, y1, math.pi]) - lo
-    samples = np.empty((0, 3))
-    swapped = False
+    if sample_fn is None:
+        if bounds is None:
+            raise ValueError("plan_path needs bounds (for the default sample_fn) or a sample_fn")
+        sample_fn = UniformSampleFn(bounds, rng)
+    run = _Run(start, goal, _Checks(collision_fn, edge_fn), distance_fn or se2_distance_fn(weight),
+               extend_fn or se2_extend_fn(weight, step, resolution))
+    if (blocked := run.blocked_end()) is not None:
+        return run.result(0, f"the {blocked} pose is in collision")
+    ta, tb = run.start_tree, run.goal_tree
     for it in range(1, max_iterations + 1):
-        if time.perf_counter() - t0 > time_limit:
-            return RRTResult(False, f"time limit of {time_limit:g} s reached", (), *_order(ta, tb, swapped),
-                             None, it - 1, checks, time.perf_counter() - t0, events)
-        k = (it - 1) % _SAMPLE_BLOCK
-        if k == 0:  # uniform samples in the room, drawn a block at a time
-            samples = lo + span * rng.random((_SAMPLE_BLOCK, 3))
-        q = samples[k].copy()
-        status, j = grow(ta, q, False)
-        events.append(("extend", int(swapped)))
-        if status != "trapped":
-            status2, k = grow(tb, ta.q[j].copy(), True)
-            events.append(("connect", int(not swapped)))
-            if status2 == "reached":
-                a_branch, b_branch = ta.branch(j), tb.branch(k)
-                start_side, goal_side = (b_branch, a_branch) if swapped else (a_branch, b_branch)
-                poses = np.array(start_side + goal_side[::-1][1:])
+        if time.perf_counter() - run.t0 > time_limit:
+            return run.result(it - 1, f"time limit of {time_limit:g} s reached")
+        q_rand = sample_fn()
+        status, j = run.extend(ta, q_rand)  # EXTEND(T_a, q_rand): one step towards the sample
+        if status != TRAPPED:
+            status, k = run.connect(tb, ta.q[j].copy())  # CONNECT(T_b, q_new): until reached or trapped
+            if status == REACHED:
+                poses = run.joined(ta, j, tb, k)
                 if shortcut:
-                    poses, extra = _shortcut(poses, check_edges, rng, weight, resolution, shortcut)
-                    checks += extra
-                if path_fn is not None and not path_fn(poses):
-                    events.append(("rejected", it))
-                    ta, tb = tb, ta
-                    swapped = not swapped
-                    continue
-                meet = tuple(float(v) for v in ta.q[j])
-                events.append(("met", it))
-                st, gt = _order(ta, tb, swapped)
-                return RRTResult(True, "path found", tuple(Pose(*map(float, p)) for p in poses), st, gt,
-                                 (meet[0], meet[1], meet[2]), it, checks, time.perf_counter() - t0, events)
+                    poses = _shortcut(poses, run.checks.edges, rng, weight, resolution, shortcut)
+                if path_fn is None or path_fn(poses):
+                    run.events.append(("met", it))
+                    return run.result(it, "path found", poses, ta.q[j])
+                run.events.append(("rejected", it))
+        # SWAP(T_a, T_b): the other tree extends next
         ta, tb = tb, ta
-        swapped = not swapped
-    st, gt = _order(ta, tb, swapped)
-    return RRTResult(False, f"no path within {max_iterations} iterations", (), st, gt, None,
-                     max_iterations, checks, time.perf_counter() - t0, events)
+    return run.result(max_iterations, f"no path within {max_iterations} iterations")
 
 
-_SAMPLE_BLOCK = 256
+#: What a growth step ends in (Kuffner & LaValle's EXTEND: Reached, Advanced, Trapped).
+REACHED, ADVANCED, TRAPPED = "reached", "advanced", "trapped"
 
 
-def _order(ta: Tree, tb: Tree, swapped: bool) -> tuple[Tree, Tree]:
-    return (tb, ta) if swapped else (ta, tb)
+class _Checks:
+    """``collision_fn`` and the edge check, counting the poses they are asked about."""
+
+    def __init__(self, collision_fn: CollisionFn, edge_fn: EdgeFn | None) -> None:
+        self.collision_fn = collision_fn
+        self.edge_fn: EdgeFn = edge_fn or (lambda poses, group: _first_edge(collision_fn, poses, group))
+        self.count = 0
+
+    def poses(self, poses: NDArray[np.float64]) -> NDArray[np.bool_]:
+        self.count += len(poses)
+        return self.collision_fn(poses)
+
+    def edges(self, poses: NDArray[np.float64], group: int) -> int:
+        """The first edge (``group`` poses) in collision, or −1; counts the poses it settled."""
+        hit = self.edge_fn(poses, group)
+        self.count += len(poses) if hit < 0 else min(len(poses), (hit + 1) * group)
+        return hit
 
 
-def _pose_at(near: NDArray[np.float64], d: NDArray[np.float64], f: float) -> NDArray[np.float64]:
-    out = near + f * d
-    out[2] = _wrap1(float(out[2]))
-    return out
+class _Run:
+    """One RRT-Connect run's bookkeeping: both trees, the fns, the clock, the events."""
+
+    def __init__(self, start: Pose, goal: Pose, checks: _Checks, distance_fn: DistanceFn,
+                 extend_fn: ExtendFn) -> None:
+        self.t0 = time.perf_counter()
+        self.start_tree = Tree(np.array([start.x, start.y, start.theta], dtype=float))
+        self.goal_tree = Tree(np.array([goal.x, goal.y, goal.theta], dtype=float))
+        self.checks, self.distance_fn, self.extend_fn = checks, distance_fn, extend_fn
+        self.events: list[tuple[str, int]] = []
+
+    def blocked_end(self) -> str | None:
+        """``"start"`` or ``"goal"`` if that pose is in collision (the start first), else None."""
+        ends = self.checks.poses(np.stack([self.start_tree.q[0], self.goal_tree.q[0]]))
+        return "start" if ends[0] else "goal" if ends[1] else None
+
+    def side(self, tree: Tree) -> int:
+        return 0 if tree is self.start_tree else 1
+
+    def extend(self, tree: Tree, q: NDArray[np.float64]) -> tuple[str, int]:
+        """EXTEND: one edge from the node nearest ``q`` towards it, if free."""
+        self.events.append(("extend", self.side(tree)))
+        return self.grow(tree, q, 1)
+
+    def connect(self, tree: Tree, q: NDArray[np.float64]) -> tuple[str, int]:
+        """CONNECT: edges from the node nearest ``q`` towards it, until it is reached or one collides."""
+        self.events.append(("connect", self.side(tree)))
+        return self.grow(tree, q, 0)
+
+    def grow(self, tree: Tree, q: NDArray[np.float64], max_edges: int) -> tuple[str, int]:
+        """Add the free edges of the stretch towards ``q``: the status and the last node's index.
+
+        The whole stretch is checked in one go, edge by edge, stopping at the first pose in
+        collision; every edge before it gets a node (EXTEND, ``max_edges`` 1, has one edge).
+        """
+        i = tree.nearest(q, distance_fn=self.distance_fn)
+        s = self.extend_fn(tree.q[i], q, max_edges)
+        hit = self.checks.edges(s.poses, s.per)
+        free = len(s.nodes) if hit < 0 else min(hit, len(s.nodes) - 1)
+        j = i
+        for e in range(free):
+            j = tree.add(s.nodes[e], j)
+        if free == 0:
+            return TRAPPED, -1
+        if free == len(s.nodes) and s.reaches:
+            return REACHED, j
+        return (ADVANCED if max_edges else TRAPPED), j
+
+    def joined(self, ta: Tree, j: int, tb: Tree, k: int) -> NDArray[np.float64]:
+        """The path from the start tree's root to the goal tree's, through ``ta[j]`` = ``tb[k]``."""
+        a_branch, b_branch = ta.branch(j), tb.branch(k)
+        start_side, goal_side = (a_branch, b_branch) if ta is self.start_tree else (b_branch, a_branch)
+        return np.array(start_side + goal_side[::-1][1:])
+
+    def result(self, iterations: int, reason: str, poses: NDArray[np.float64] | None = None,
+               meet: NDArray[np.float64] | None = None) -> RRTResult:
+        """The run's :class:`RRTResult`: a success when ``meet`` is given."""
+        path = () if poses is None else tuple(Pose(*map(float, p)) for p in poses)
+        where = None if meet is None else (float(meet[0]), float(meet[1]), float(meet[2]))
+        return RRTResult(meet is not None, reason, path, self.start_tree, self.goal_tree, where, iterations,
+                         self.checks.count, time.perf_counter() - self.t0, self.events)
 
 
 def _stretch(
@@ -477,19 +600,18 @@ def first_hit(collision_fn: CollisionFn, poses: NDArray[np.float64], chunk: int 
 def _shortcut(
     poses: NDArray[np.float64], edge_fn: EdgeFn, rng: np.random.Generator, w: float,
     resolution: float, attempts: int,
-) -> tuple[NDArray[np.float64], int]:
-    checks = 0
+) -> NDArray[np.float64]:
+    """Random shortcuts: two poses drawn, joined by a straight SE(2) edge if it is free."""
     for _ in range(attempts):
         if len(poses) < 3:
             break
         i, j = sorted(rng.choice(len(poses), size=2, replace=False))
         if j - i < 2:
             continue
-        edge = interpolate(poses[i], poses[j], w, resolution)
-        checks += len(edge)
+        edge = se2.interpolate(poses[i], poses[j], w, resolution)
         if edge_fn(edge, len(edge)) < 0:
             poses = np.concatenate([poses[: i + 1], poses[j:]])
-    return poses, checks
+    return poses
 
 
 @dataclass

@@ -1,0 +1,188 @@
+"""SE(2) helpers: headings, the metric RRT-Connect uses, straight edges between poses.
+
+A pose is ``(x, y, theta)``: cm and rad. Every heading difference in the package goes
+through :func:`wrap` (the short way round), every distance between poses through the
+weighted metric
+
+    d(a, b) = √(dx² + dy² + (w·dθ)²),
+
+``dθ`` wrapped and ``w`` (cm/rad) the weight on a turn: RRT-Connect takes the robot's
+half-length, so a turn counts as the arc its front end travels (paper Sec. IV-A).
+:data:`ZONE` is the width of the start and goal zones (Sec. III).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import overload
+
+import numpy as np
+from numpy.typing import NDArray
+
+#: The start and goal zones: the first and last 2 cm of x (Sec. III; design §1).
+ZONE = 2.0
+
+
+@overload
+def wrap(a: float) -> float: ...
+
+
+@overload
+def wrap(a: NDArray[np.float64]) -> NDArray[np.float64]: ...
+
+
+def wrap(a: float | NDArray[np.float64]) -> float | NDArray[np.float64]:
+    """Angles wrapped into [−π, π): ``(a + π) mod 2π − π``.
+
+    π itself maps to −π. A number gives a float, an array an array of the same shape.
+
+    Parameters
+    ----------
+    a
+        An angle or an array of angles (rad).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The wrapped angle(s).
+
+    Examples
+    --------
+    >>> wrap(3 * math.pi / 2) == -math.pi / 2, wrap(math.pi) == -math.pi
+    (True, True)
+    >>> wrap(np.array([0.5, 2 * math.pi + 0.5])).round(6).tolist()
+    [0.5, 0.5]
+    """
+    if isinstance(a, np.ndarray):
+        return (np.asarray(a, dtype=np.float64) + math.pi) % (2 * math.pi) - math.pi
+    return (float(a) + math.pi) % (2 * math.pi) - math.pi
+
+
+def difference(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``b − a`` with the heading's difference wrapped: the straight way from pose a to pose b.
+
+    Parameters
+    ----------
+    a, b
+        Poses ``(x, y, theta)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(dx, dy, dθ)``, ``dθ`` in [−π, π).
+
+    Examples
+    --------
+    >>> difference(np.array([0.0, 0.0, 3.0]), np.array([1.0, 0.0, -3.0])).round(4).tolist()
+    [1.0, 0.0, 0.2832]
+    """
+    d = b - a
+    d[2] = wrap(float(d[2]))
+    return d
+
+
+def norm(d: NDArray[np.float64], w: float) -> float:
+    """The length of a pose difference ``(dx, dy, dθ)`` in the metric: √(dx² + dy² + (w·dθ)²).
+
+    Parameters
+    ----------
+    d
+        A difference from :func:`difference` (``dθ`` already wrapped).
+    w
+        The weight on the heading (cm/rad).
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> norm(np.array([3.0, 0.0, 2.0]), 2.0)
+    5.0
+    """
+    return math.sqrt(d[0] ** 2 + d[1] ** 2 + (w * d[2]) ** 2)
+
+
+def distance(a: NDArray[np.float64], b: NDArray[np.float64], w: float) -> float:
+    """The SE(2) distance √(dx² + dy² + (w·dθ)²) between two poses, the turn the short way.
+
+    Parameters
+    ----------
+    a, b
+        Poses ``(x, y, theta)``.
+    w
+        The weight on the heading (cm/rad).
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> distance(np.array([0.0, 0.0, 3.0]), np.array([0.0, 0.0, -3.0]), 1.0) < 0.3
+    True
+    """
+    return norm(difference(a, b), w)
+
+
+def squared_distances(qs: NDArray[np.float64], q: NDArray[np.float64], w: float) -> NDArray[np.float64]:
+    """The squared SE(2) distance from each row of ``qs`` to ``q`` (one numpy pass; for nearest).
+
+    Parameters
+    ----------
+    qs
+        ``(N, 3)`` poses.
+    q
+        A pose ``(x, y, theta)``.
+    w
+        The weight on the heading (cm/rad).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(N,)`` values ``dx² + dy² + (w·dθ)²``; their square roots are the distances.
+
+    Examples
+    --------
+    >>> squared_distances(np.array([[3.0, 0.0, 0.0], [0.0, 0.0, 1.0]]), np.zeros(3), 2.0).tolist()
+    [9.0, 4.0]
+    """
+    d = qs - q
+    d[:, 2] = wrap(d[:, 2]) * w
+    return np.asarray(np.einsum("ij,ij->i", d, d), dtype=np.float64)
+
+
+def interpolate(
+    a: NDArray[np.float64], b: NDArray[np.float64], w: float, resolution: float
+) -> NDArray[np.float64]:
+    """Poses from a to b (both included) at most ``resolution`` apart in the metric.
+
+    The heading turns the short way round.
+
+    Parameters
+    ----------
+    a, b
+        Poses ``(x, y, theta)``.
+    w
+        The metric's weight on the heading difference (cm/rad).
+    resolution
+        The largest step in the metric.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(k, 3)`` poses, evenly spaced, headings in [−π, π).
+
+    Examples
+    --------
+    >>> interpolate(np.array([0.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]), 1.0, 0.25)[:, 0]
+    array([0.  , 0.25, 0.5 , 0.75, 1.  ])
+    >>> len(interpolate(np.array([0.0, 0.0, 3.0]), np.array([0.0, 0.0, -3.0]), 1.0, 0.1))
+    4
+    """
+    d = difference(a, b)
+    n = max(1, math.ceil(norm(d, w) / resolution))
+    t = (np.arange(n + 1, dtype=np.float64) / n)[:, None]
+    out = a + t * d
+    out[:, 2] = wrap(out[:, 2])
+    return out
