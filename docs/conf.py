@@ -159,7 +159,7 @@ napoleon_use_ivar = True  # "Attributes" as fields: no second target beside auto
 #: The API page, layer by layer (design §3). Modules of the first list must exist; those of
 #: the second are documented once they do.
 API_MODULES = [
-    "namo_edu.model", "namo_edu.geometry", "namo_edu.physics", "namo_edu.scenarios",
+    "namo_edu.model", "namo_edu.se2", "namo_edu.geometry", "namo_edu.physics", "namo_edu.scenarios",
     "namo_edu.placement", "namo_edu.push_search", "namo_edu.rrt", "namo_edu.planners",
     "namo_edu.trace", "namo_edu.validate", "namo_edu.readings", "namo_edu.experiments",
     "namo_edu.reports", "namo_edu.viz",

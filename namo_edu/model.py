@@ -1091,13 +1091,15 @@ def state_from_polygons(scenario: Scenario, polygons: Sequence[Sequence[Point]])
     >>> state_from_polygons(scene, [rectangle(Pose(7.0, 3.0, 0.0), 2.0, 2.0)]).poses
     (Pose(x=7.0, y=3.0, theta=0.0),)
     """
+    from .se2 import wrap  # here, not at the top: the model loads without numpy
+
     poses = []
     for o, verts in zip(scenario.obstacles, polygons, strict=True):
         cx, cy = polygon_centroid(verts)
         ox, oy = o.centroid
         (ax, ay), (bx, by) = o.vertices[0], verts[0]
         theta = math.atan2(by - cy, bx - cx) - math.atan2(ay - oy, ax - ox)
-        poses.append(Pose(cx, cy, math.atan2(math.sin(theta), math.cos(theta))))
+        poses.append(Pose(cx, cy, wrap(theta)))
     return WorldState(tuple(poses))
 
 

@@ -23,8 +23,7 @@ from numpy.typing import NDArray
 
 from .geometry import overlapping, straight_path
 from .model import PathSpec, Room, Scenario, WorldState
-
-ZONE = 2.0  # start and goal zones: the first and last 2 cm of x (Sec. III)
+from .se2 import ZONE  # start and goal zones: the first and last 2 cm of x (Sec. III)
 
 
 @dataclass(frozen=True, slots=True)

@@ -56,6 +56,7 @@ from .rrt import (
     shrink_scales,
     shrinking_rrt,
 )
+from .se2 import wrap
 from .trace import SearchTrace
 
 if TYPE_CHECKING:  # the planning layer loads pymunk only through the world module
@@ -473,7 +474,7 @@ def densify(path: tuple[Pose, ...], step: float, angle_step: float) -> list[Pose
     """
     out: list[Pose] = [path[0]] if path else []
     for a, b in zip(path, path[1:], strict=False):
-        dth = math.atan2(math.sin(b.theta - a.theta), math.cos(b.theta - a.theta))
+        dth = wrap(b.theta - a.theta)
         n = max(1, math.ceil(max(math.hypot(b.x - a.x, b.y - a.y) / step, abs(dth) / angle_step)))
         for k in range(1, n + 1):
             t = k / n

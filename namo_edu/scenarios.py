@@ -23,12 +23,12 @@ import shapely
 
 from .geometry import CollisionChecker
 from .model import Obstacle, Pose, Room, Scenario, ScenarioError, WorldState, polygons_overlap, rectangle
+from .se2 import ZONE  # start/goal zones: the first and last 2 cm of x (Sec. III)
 
 #: The clutter levels of the paper's experiments (Sec. V, Table I), as fractions.
 PAPER_CLUTTER = (0.18, 0.37, 0.43, 0.49, 0.56)
 #: The paper's room (Sec. V), 19 cm along x (the travel axis) by 38 cm along y (design §1).
 PAPER_ROOM: Room = (0.0, 0.0, 19.0, 38.0)
-ZONE = 2.0  # start/goal zones: the first and last 2 cm of x (Sec. III)
 GAP = 0.02  # smallest gap between objects, and between objects and walls (cm)
 
 Layout = Literal["grid", "scatter", "jittered"]

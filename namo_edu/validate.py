@@ -41,9 +41,9 @@ from .model import (
     read_text,
     rectangle,
 )
+from .se2 import ZONE, wrap
 
 TOUCH = 0.01  # resting contacts sit at most this far (cm) inside each other or a wall
-ZONE = 2.0
 PATH_STEP = 0.05  # densest spacing (cm) at which the robot body is checked along a path
 ANGLE_STEP = math.radians(2.0)
 
@@ -432,17 +432,17 @@ def _path_problems(scenario: Scenario, path: list[list[float]], obstacles: list[
             if not lo - 1e-9 <= got.x <= hi + 1e-9:
                 out.append(f"robot path does not {verb} in the {name} zone (x = {got.x:.3f}, "
                            f"not in [{lo:g}, {hi:g}])")
-        elif math.hypot(want.x - got.x, want.y - got.y) > 1e-6 or abs(_wrap(want.theta - got.theta)) > 1e-6:
+        elif math.hypot(want.x - got.x, want.y - got.y) > 1e-6 or abs(wrap(want.theta - got.theta)) > 1e-6:
             out.append(f"robot path does not {verb} at the {name} pose")
     r = scenario.robot
     union = shapely.union_all(obstacles)
     shapely.prepare(union)
     for a, b in zip(poses, poses[1:], strict=False):
         n = max(1, math.ceil(max(math.hypot(b.x - a.x, b.y - a.y) / PATH_STEP,
-                                 abs(_wrap(b.theta - a.theta)) / ANGLE_STEP)))
+                                 abs(wrap(b.theta - a.theta)) / ANGLE_STEP)))
         for k in range(n + 1):
             t = k / n
-            q = Pose(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * _wrap(b.theta - a.theta))
+            q = Pose(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * wrap(b.theta - a.theta))
             body = shapely.Polygon(rectangle(q, r.length, r.width))
             if not room.buffer(1e-9).covers(body):
                 out.append(f"the robot leaves the room at ({q.x:.3f}, {q.y:.3f})")
@@ -453,7 +453,3 @@ def _path_problems(scenario: Scenario, path: list[list[float]], obstacles: list[
                 out.append(f"the robot hits {', '.join(hit)} at ({q.x:.3f}, {q.y:.3f}, {q.theta:.3f})")
                 return out
     return out
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi

@@ -12,6 +12,7 @@ import ipywidgets as W
 from .. import narration as nar
 from .. import pseudocode as pc
 from ..model import Push, PushOutcome, WorldState
+from ..se2 import wrap
 from ..trace import SearchTrace, TraceNode
 from ..views import figure_png, scene_of, search_figure, tree_nodes
 from ._base import LABEL_STYLE, Explorer, control_layout, wrapping_row
@@ -465,7 +466,7 @@ class SearchTreeExplorer(Explorer):
                                            f" ({why}, so the push ran until rule 1 or the distance cap).")
         tree = self._tree_nodes(whole=True)
         same = [n for n in tree if n.before == start and n.object == obj and n.angle is not None
-                and abs((n.angle - angle + math.pi) % (2 * math.pi) - math.pi) < 1e-6]
+                and abs(wrap(n.angle - angle)) < 1e-6]
         if same:
             p = same[0]
             text += (f" The planner tried the same push as n{p.id}: "
