@@ -34,7 +34,9 @@ def wrap(a: NDArray[np.float64]) -> NDArray[np.float64]: ...
 def wrap(a: float | NDArray[np.float64]) -> float | NDArray[np.float64]:
     """Angles wrapped into [−π, π): ``(a + π) mod 2π − π``.
 
-    π itself maps to −π. A number gives a float, an array an array of the same shape.
+    π itself maps to −π; an angle less than half an ulp of π below −π rounds to π (the
+    formula's floating-point edge, kept: plans depend on these exact floats). A number gives
+    a float, an array an array of the same shape.
 
     Parameters
     ----------

@@ -8,11 +8,22 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from numpy.typing import NDArray
 
-from namo_edu import Obstacle, Pose, Scenario, scenarios
+from namo_edu import Obstacle, Pose, Scenario, scenarios, se2
 from namo_edu.geometry import CollisionChecker
 from namo_edu.model import rectangle
-from namo_edu.rrt import Tree, interpolate, plan_path, shrink_scales, shrinking_rrt, wrap
+from namo_edu.rrt import (
+    RRTResult,
+    Stretch,
+    Tree,
+    interpolate,
+    plan_path,
+    se2_extend_fn,
+    shrink_scales,
+    shrinking_rrt,
+    wrap,
+)
 
 RES = 0.1
 
@@ -117,3 +128,118 @@ def test_tree_grows_in_blocks_and_finds_its_nearest_node() -> None:
     assert tree.nearest(np.array([6.4, 0.3, 0.0]), 1.0) == 6
     assert [q[0] for q in tree.branch(4)] == [0.0, 1.0, 2.0, 3.0, 4.0]
     assert float(wrap(3 * math.pi)) == pytest.approx(-math.pi)
+
+
+# ------------------------------------------------- RRT-Connect with the caller's own fns
+# A toy 2D world the planner knows only through the four callables: a 10 × 10 room split at
+# x ∈ [4.5, 5.5] by a wall with one gap; poses (x, y, 0), the heading never used.
+
+
+def wall_fn(gap: tuple[float, float]):  # type: ignore[no-untyped-def]
+    """``collision_fn``: True inside the wall, but for the gap ``y ∈ gap``."""
+    lo, hi = gap
+
+    def collides(q: NDArray[np.float64]) -> NDArray[np.bool_]:
+        x, y = q[:, 0], q[:, 1]
+        return np.asarray((x >= 4.5) & (x <= 5.5) & ~((y > lo) & (y < hi)))
+
+    return collides
+
+
+class ToyFns:
+    """``sample_fn``, ``distance_fn`` and ``extend_fn`` of the toy world, recording their calls."""
+
+    def __init__(self, rng: np.random.Generator, step: float = 1.0, resolution: float = 0.1) -> None:
+        self.rng, self.step, self.resolution = rng, step, resolution
+        self.samples = 0
+        self.roots: list[tuple[float, float]] = []  # the root of the tree each nearest search looks at
+
+    def sample(self) -> NDArray[np.float64]:
+        self.samples += 1
+        return np.array([*(10.0 * self.rng.random(2)), 0.0])
+
+    def distance(self, nodes: NDArray[np.float64], q: NDArray[np.float64]) -> NDArray[np.float64]:
+        self.roots.append((float(nodes[0, 0]), float(nodes[0, 1])))
+        return np.asarray(np.hypot(nodes[:, 0] - q[0], nodes[:, 1] - q[1]))
+
+    def extend(self, near: NDArray[np.float64], q: NDArray[np.float64], max_edges: int) -> Stretch:
+        """Straight 2D edges of ``step``, their poses ``resolution`` apart."""
+        length = float(np.hypot(*(q - near)[:2]))
+        edges = max(1, math.ceil(length / self.step))
+        reaches = max_edges == 0 or edges <= max_edges
+        edges = edges if reaches else max_edges
+        ends = [min(1.0, (e + 1) * self.step / length) if length else 1.0 for e in range(edges)]
+        per = max(1, math.ceil(self.step / self.resolution))
+        t = np.concatenate([np.linspace(a, b, per + 1)[1:] for a, b in zip([0.0, *ends], ends, strict=False)])
+        nodes = near + np.array(ends)[:, None] * (q - near)
+        return Stretch(nodes, near + t[:, None] * (q - near), per, reaches)
+
+
+START, GOAL = Pose(1.0, 5.0), Pose(9.0, 5.0)
+
+
+def toy_plan(gap: tuple[float, float], seed: int, step: float = 1.0) -> tuple[RRTResult, ToyFns]:
+    fns = ToyFns(np.random.default_rng(seed), step)
+    res = plan_path(START, GOAL, collision_fn=wall_fn(gap), rng=np.random.default_rng(seed),
+                    sample_fn=fns.sample, distance_fn=fns.distance, extend_fn=fns.extend,
+                    max_iterations=5000)
+    return res, fns
+
+
+def test_the_planner_uses_the_callers_fns_and_every_edge_of_its_path_is_free() -> None:
+    gap = (8.0, 9.5)
+    res, fns = toy_plan(gap, 0)
+    assert res.success, res.reason
+    assert res.path[0] == START and res.path[-1] == GOAL
+    assert fns.samples == res.iterations  # one sample per iteration
+    assert len(fns.roots) == len([e for e in res.events if e[0] in ("extend", "connect")])
+    collides = wall_fn(gap)
+    for a, b in zip(res.path, res.path[1:], strict=False):
+        t = np.linspace(0.0, 1.0, 201)[:, None]
+        edge = np.array(a.as_list()) + t * (np.array(b.as_list()) - np.array(a.as_list()))
+        assert not collides(edge).any(), (a, b)
+    assert {p.theta for p in res.path} == {0.0}
+
+
+@settings(max_examples=30, deadline=None)
+@given(gap_lo=st.floats(7.0, 8.4), seed=st.integers(0, 2**16), step=st.floats(0.5, 1.0))
+def test_rrt_connect_grows_both_trees_and_swaps_them_every_iteration(
+    gap_lo: float, seed: int, step: float,
+) -> None:
+    """Kuffner & LaValle's loop: EXTEND tree A, CONNECT tree B, swap. No straight line from the
+    goal to a node near the start passes the gap, so no first iteration can meet: both trees
+    must take their turn at extending, and the trees swap after every iteration."""
+    res, fns = toy_plan((gap_lo, gap_lo + 1.5), seed, step)
+    assert res.success, res.reason
+    assert res.iterations >= 2 and res.start_tree.n > 1 and res.goal_tree.n > 1
+    start, goal = (START.x, START.y), (GOAL.x, GOAL.y)
+    # The callbacks: per iteration a nearest search in the extending tree, then in the other.
+    extending = [fns.roots[k] for k, e in enumerate(e for e in res.events if e[0] in ("extend", "connect"))
+                 if e[0] == "extend"]
+    assert extending == [start if i % 2 == 0 else goal for i in range(res.iterations)]
+    swaps = sum(a != b for a, b in zip(extending, extending[1:], strict=False))
+    assert swaps == res.iterations - 1  # a swap after every iteration but the one that met
+    # The result: each tree got nodes from extending towards its own samples.
+    sides = [side for kind, side in res.events if kind == "extend"]
+    assert sides == [i % 2 for i in range(res.iterations)]
+
+
+def test_the_default_fns_are_the_se2_ones() -> None:
+    """Passing the SE(2) defaults explicitly gives the very same run as leaving them out."""
+    scene = scenarios.paper_room(0.18, 2, layout="grid")
+    col = checker_fn(scene, 0.6)
+    kw = dict(collision_fn=col, bounds=scene.room, weight=1.35, step=0.8, max_iterations=2000)
+    a = plan_path(scene.start, scene.goal, rng=np.random.default_rng(3), **kw)  # type: ignore[arg-type]
+    b = plan_path(scene.start, scene.goal, rng=np.random.default_rng(3),
+                  extend_fn=se2_extend_fn(1.35, 0.8, 0.1), **kw)  # type: ignore[arg-type]
+    assert a.success and a.path == b.path and a.events == b.events
+    assert np.array_equal(a.goal_tree.q[: a.goal_tree.n], b.goal_tree.q[: b.goal_tree.n])
+
+
+def test_plan_path_without_bounds_or_sample_fn_is_misuse() -> None:
+    with pytest.raises(ValueError, match="bounds"):
+        plan_path(START, GOAL, collision_fn=wall_fn((8.0, 9.5)), rng=np.random.default_rng(0))
+
+
+def test_rrt_wrap_and_interpolate_are_the_se2_ones() -> None:
+    assert wrap is se2.wrap and interpolate is se2.interpolate
