@@ -344,7 +344,7 @@ def plan_path(
     max_iterations: int = 5000, time_limit: float = 10.0, shortcut: int = 0,
     path_fn: Callable[[NDArray[np.float64]], bool] | None = None, edge_fn: EdgeFn | None = None,
 ) -> RRTResult:
-    """RRT-Connect between two poses (Kuffner & LaValle 2000, Fig. 3; paper Sec. IV-A).
+    """RRT-Connect between two poses (Kuffner & LaValle 2000; paper Sec. IV-A).
 
     Parameters
     ----------
@@ -451,6 +451,7 @@ class _Checks:
         self.count = 0
 
     def poses(self, poses: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """``collision_fn`` of every pose."""
         self.count += len(poses)
         return self.collision_fn(poses)
 
@@ -478,6 +479,7 @@ class _Run:
         return "start" if ends[0] else "goal" if ends[1] else None
 
     def side(self, tree: Tree) -> int:
+        """0 for the start tree, 1 for the goal tree (the sides of :attr:`RRTResult.events`)."""
         return 0 if tree is self.start_tree else 1
 
     def extend(self, tree: Tree, q: NDArray[np.float64]) -> tuple[str, int]:
