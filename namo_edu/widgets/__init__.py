@@ -7,6 +7,13 @@
 * :class:`PlacementExplorer` — occupancy grid ⊛ path mask = overlap map (Sec. IV-A);
 * :class:`IDBFSExplorer` — one small tree per IDBFS depth limit (Sec. IV-C).
 
+and one widget that edits instead of replaying:
+
+* :class:`RoomEditor` — build or change a room (add, move, rotate, resize, delete objects; set
+  the start and goal; load a paper room or a teaching scene; save a scenario file), see at
+  once whether it is valid (:func:`~namo_edu.widgets.editor.room_problems`), plan it and
+  step through the result in the explorer it opens.
+
 Every explorer has the controls ``|◀ first``, ``◀ Back``, ``Step ▶``, ``last ▶|``, Play with
 a speed, and a slider; it starts paused; ``step()``, ``back()``, ``goto(k)`` do what the
 buttons do; and ``save_pngs``, ``save_gif`` and ``to_html`` export its steps (an offline
@@ -17,9 +24,11 @@ the offline player, which a static page shows in place of the live widget.
 """
 
 from ._base import Explorer
+from .editor import RoomEditor
 from .idbfs import IDBFSExplorer
 from .placement import PlacementExplorer
 from .rrt import RRTExplorer
 from .search_tree import SearchTreeExplorer
 
-__all__ = ["Explorer", "IDBFSExplorer", "PlacementExplorer", "RRTExplorer", "SearchTreeExplorer"]
+__all__ = ["Explorer", "IDBFSExplorer", "PlacementExplorer", "RRTExplorer", "RoomEditor",
+           "SearchTreeExplorer"]
