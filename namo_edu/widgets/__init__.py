@@ -1,4 +1,4 @@
-"""ipywidgets explorers that replay search traces — never re-run the search (design §3).
+"""ipywidgets explorers that replay search traces — never re-run the search (design §3) — and a room editor.
 
 * :class:`SearchTreeExplorer` — Level 1 / Level 2 search trees beside the world, step by
   step (paper Sec. IV-B, IV-C, Figs. 3–4);

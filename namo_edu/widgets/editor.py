@@ -19,6 +19,7 @@ Units: cm, and rad in the Python API; the sliders show angles in degrees.
 
 from __future__ import annotations
 
+import base64
 import html
 import io
 import math
@@ -72,6 +73,8 @@ DEFAULT_SIDE = 2.5
 #: How far (fraction of the room's longer side) the position sliders reach past the walls,
 #: so that an object can be dragged out of the room (and shown as invalid).
 SLIDER_MARGIN = 0.15
+#: Added to the result line once the room is edited after planning.
+STALE = " (planned before your last edit)"
 _EDGE = 1e-9  # cm: a robot body this close to a wall is inside the room
 
 
@@ -615,7 +618,8 @@ class RoomEditor:
         bundle = self.widget._repr_mimebundle_(**kwargs)
         data = bundle[0] if isinstance(bundle, tuple) else bundle
         if isinstance(data, dict):
-            data = {**data, "text/plain": f"RoomEditor({self.scenario.name!r})"}
+            data = {**data, "image/png": base64.b64encode(bytes(self.image.value)).decode("ascii"),
+                    "text/plain": f"RoomEditor({self.scenario.name!r}): {self.issues_text()}"}
             return (data, bundle[1]) if isinstance(bundle, tuple) else data
         return bundle
 
@@ -895,6 +899,23 @@ class RoomEditor:
         self._goal = _pose_with(self._goal, x, y, theta)
         self._changed(full=True)
 
+    def issues_text(self, found: list[RoomProblem] | None = None) -> str:
+        """The issues line in words: the room's problems, or that it can be planned.
+
+        Parameters
+        ----------
+        found
+            The problems (:func:`find_room_problems` of :attr:`scenario` if None).
+
+        Returns
+        -------
+        str
+        """
+        found = find_room_problems(self.scenario) if found is None else found
+        if found:
+            return "✗ cannot plan: " + "; ".join(p.text for p in found)
+        return "✓ no problems: the room can be planned"
+
     # ------------------------------------------------------------------ planning
 
     def plan(self) -> PlanResult:
@@ -939,11 +960,10 @@ class RoomEditor:
             self.image.value = self._picture.draw(self.scenario, self._selected, found)
         else:
             self.image.value = self._picture.move(self._items[str(self._selected)].vertices)
-        if found:
-            listed = "; ".join(html.escape(p.text, quote=False) for p in found)
-            self.issues.value = f'<span style="color:#D55E00">✗ cannot plan: {listed}</span>'
-        else:
-            self.issues.value = "✓ no problems: the room can be planned"
+        text = html.escape(self.issues_text(found), quote=False)
+        self.issues.value = f'<span style="color:#D55E00">{text}</span>' if found else text
+        if self.result is not None and STALE not in self.result_line.value:
+            self.result_line.value += html.escape(STALE, quote=False)
         self.plan_btn.disabled = bool(found)
         self.save_btn.disabled = bool(found)
         self._sync_controls()
