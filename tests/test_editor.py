@@ -146,7 +146,7 @@ def test_an_overlap_is_shown_and_refused_until_it_is_fixed(editor: RoomEditor, t
     assert not (tmp_path / "room.json").exists()
     editor.obj_x.value = 9.5
     assert editor.problems == [] and not editor.plan_btn.disabled and not editor.save_btn.disabled
-    assert editor.issues.value.startswith("✓")
+    assert editor.issues.value.endswith("— ✓ no problems: the room can be planned")
     assert editor._picture.live[1].get_text() == "o15"
 
 

@@ -331,86 +331,131 @@ def _canvas_png(fig: Figure) -> bytes:
 
 
 class _Picture:
-    """The room drawn once, the selected object redrawn alone over a saved background.
+    """The room drawn in layers, so that dragging an object redraws only that object.
 
-    :meth:`draw` draws everything with :func:`namo_edu.viz.draw_world` except the selected
-    object and its label (matplotlib's "animated" artists), keeps that background, and
-    draws them over it; :meth:`move` only moves them and draws them over the background
-    again (blitting), which is what makes dragging an object fast.
+    Three layers, each kept as a saved copy of the canvas (blitting):
+
+    1. the frame — axes, ticks and labels — drawn once per room size;
+    2. the world — :func:`namo_edu.viz.draw_world`'s walls, objects, labels, start and goal,
+       objects with a problem marked — redrawn over the frame when the world or its
+       problems change (the selected object and its label left out);
+    3. the selected object and its label, redrawn over the world at every move.
+
+    Every artist is drawn with ``draw_artist`` (they are matplotlib's "animated" artists),
+    so a drag never redraws the axes or the other objects.
     """
 
     dpi = 80
 
     def __init__(self) -> None:
         self.fig: Figure | None = None
+        self.axes: Axes | None = None
+        self.room: tuple[float, ...] = ()
+        self.frame: Any = None
+        self.world: Any = None
+        self.artists: list[Artist] = []
+        self.by_gid: dict[str | None, Artist] = {}
         self.live: list[Artist] = []
-        self.background: Any = None
-        self.drawn: tuple[Any, ...] = ()
+        self.selected: str | None = None
+        self.problems: tuple[str, ...] | None = None
+        self._saved: list[tuple[Artist, dict[str, Any]]] = []
 
-    def draw(self, scenario: Scenario, selected: str | None, problems: list[RoomProblem]) -> bytes:
-        from ..viz import COLOURS, draw_world
+    def show(self, scenario: Scenario, selected: str | None, problems: list[RoomProblem], *,
+             rebuild: bool) -> bytes:
+        """The picture after an edit; ``rebuild`` unless only the selected object changed."""
+        if rebuild or self.fig is None or selected is None or selected != self.selected:
+            self._build(scenario, selected)
+        else:
+            vertices = scenario.obstacle(selected).vertices
+            patch, label = self.live
+            patch.set_xy(list(vertices))  # type: ignore[attr-defined]
+            label.set_position(polygon_centroid(vertices))  # type: ignore[attr-defined]
+        texts = tuple(p.text for p in problems)
+        if rebuild or texts != self.problems:
+            self._restyle(problems)
+            self._compose()
+            self.problems = texts
+        return self._blit()
 
-        artists = draw_world(scenario, highlight=(selected,) if selected else ())
-        ax = cast("Axes", artists[0].axes)
-        by_gid = {a.get_gid(): a for a in artists}
-        for name in {n for p in problems for n in p.names}:
-            _mark_invalid(by_gid, name, name == selected, COLOURS["blocker"])
-        ax.set_title(_title(scenario, problems), fontsize=8, loc="left")
-        self.live = [by_gid[f"{kind}:{selected}"] for kind in ("object", "label")] if selected else []
-        for a in self.live:
+    def _build(self, scenario: Scenario, selected: str | None) -> None:
+        from ..viz import draw_world
+
+        for a in self.artists:
+            a.remove()
+        if self.fig is None or scenario.room != self.room:
+            self._new_frame(scenario)
+        self.artists = draw_world(scenario, ax=cast("Axes", self.axes),
+                                  highlight=(selected,) if selected else ())
+        for a in self.artists:
             a.set_animated(True)
+        self.by_gid = {a.get_gid(): a for a in self.artists}
+        self.live = [self.by_gid[f"{kind}:{selected}"] for kind in ("object", "label")] if selected else []
+        self.selected = selected
+        self._saved = []
+        self.problems = None
+
+    def _new_frame(self, scenario: Scenario) -> None:
+        """A figure of the room's size; its layout fixed after one draw; the frame saved."""
+        from ..viz import draw_world
+
+        artists = draw_world(scenario)  # the figure the explorers draw the room in
         fig = cast("Figure", artists[0].figure)
+        self.axes = cast("Axes", artists[0].axes)
         fig.set_dpi(self.dpi)
+        fig.canvas.draw()  # constrained layout, once
+        fig.set_layout_engine("none")
+        for a in artists:
+            a.remove()
         fig.canvas.draw()
-        self.fig = fig
-        self.background = fig.canvas.copy_from_bbox(fig.bbox)  # type: ignore[attr-defined]
-        self.drawn = self._key(scenario, selected, problems)
-        return self._blit()
+        self.fig, self.room = fig, scenario.room
+        self.frame = fig.canvas.copy_from_bbox(fig.bbox)  # type: ignore[attr-defined]
 
-    @staticmethod
-    def _key(scenario: Scenario, selected: str | None, problems: list[RoomProblem]) -> tuple[Any, ...]:
-        return (scenario.room, selected, _title(scenario, problems), tuple(p.text for p in problems))
+    def _restyle(self, problems: list[RoomProblem]) -> None:
+        """Mark the objects (and start or goal bodies) with a problem; unmark the others."""
+        from matplotlib.artist import getp
 
-    def current(self, scenario: Scenario, selected: str | None, problems: list[RoomProblem]) -> bool:
-        """Is the background the one for this room, selection, title and problems?"""
-        return (self.fig is not None and selected is not None
-                and self.drawn == self._key(scenario, selected, problems))
+        from ..viz import COLOURS
 
-    def move(self, vertices: Sequence[Point]) -> bytes:
-        patch, label = self.live
-        patch.set_xy(list(vertices))  # type: ignore[attr-defined]
-        label.set_position(polygon_centroid(vertices))  # type: ignore[attr-defined]
-        return self._blit()
+        for artist, props in reversed(self._saved):
+            artist.set(**props)
+        self._saved = []
+        for name in dict.fromkeys(n for p in problems for n in p.names):
+            for gid, props in _invalid_style(name, name == self.selected, COLOURS["blocker"]):
+                artist = self.by_gid[gid]
+                self._saved.append((artist, {k: getp(artist, k) for k in props}))
+                artist.set(**props)
+
+    def _compose(self) -> None:
+        """Draw the world over the frame, all but the selected object; save it."""
+        fig = cast("Figure", self.fig)
+        fig.canvas.restore_region(self.frame)  # type: ignore[attr-defined]
+        for a in sorted(self.artists, key=lambda a: a.get_zorder()):
+            if a not in self.live:
+                fig.draw_artist(a)
+        self.world = fig.canvas.copy_from_bbox(fig.bbox)  # type: ignore[attr-defined]
 
     def _blit(self) -> bytes:
-        assert self.fig is not None
-        canvas = self.fig.canvas
-        canvas.restore_region(self.background)  # type: ignore[attr-defined]
+        fig = cast("Figure", self.fig)
+        fig.canvas.restore_region(self.world)  # type: ignore[attr-defined]
         for a in self.live:
-            self.fig.draw_artist(a)
-        return _canvas_png(self.fig)
+            fig.draw_artist(a)
+        return _canvas_png(fig)
 
 
-def _title(scenario: Scenario, problems: list[RoomProblem]) -> str:
-    """The picture's title: the room, its objects and clutter, valid or how many problems."""
-    n = len(problems)
-    ok = "✓ valid" if not n else f"✗ {n} problem{'s' * (n > 1)}"
-    counts = f"{len(scenario.obstacles)} objects · clutter {100 * scenario.clutter:.0f} %"
-    return f"{scenario.name}\n{counts} · {ok}"
+def _invalid_style(name: str, selected: bool, colour: str) -> list[tuple[str, dict[str, Any]]]:
+    """How an object (or the start or goal body) with a problem is drawn: by artist gid.
 
-
-def _mark_invalid(by_gid: dict[str | None, Any], name: str, selected: bool, colour: str) -> None:
-    """Draw an object (or the start or goal body) with a problem: dashed, hatched, "✗" in its label."""
+    Dashed and hatched in ``colour``, "✗" in its label: never colour alone. A selected
+    object keeps its black outline.
+    """
     if name in ("start", "goal"):
-        by_gid[f"robot:{name}"].set(edgecolor=colour, linestyle=":")
-        by_gid[f"robot:{name}:heading"].set(color=colour)
-        by_gid[f"robot:{name}:label"].set(text=f"{name} ✗", color=colour)
-        return
-    patch = by_gid[f"object:{name}"]
-    patch.set(facecolor="#F6D1B8", hatch="\\\\\\\\", linestyle="--")
+        return [(f"robot:{name}", {"edgecolor": colour, "linestyle": ":"}),
+                (f"robot:{name}:heading", {"color": colour}),
+                (f"robot:{name}:label", {"text": f"{name} ✗", "color": colour})]
+    patch: dict[str, Any] = {"facecolor": "#F6D1B8", "hatch": "\\\\\\\\", "linestyle": "--"}
     if not selected:
-        patch.set(edgecolor=colour, linewidth=2.0)
-    by_gid[f"label:{name}"].set(text=f"{name} ✗", color=colour)
+        patch.update(edgecolor=colour, linewidth=2.0)
+    return [(f"object:{name}", patch), (f"label:{name}", {"text": f"{name} ✗", "color": colour})]
 
 
 # ---------------------------------------------------------------------------- the widget
@@ -956,12 +1001,12 @@ class RoomEditor:
         """Redraw after an edit: only the selected object when nothing else changed."""
         self._scenario = None
         found = find_room_problems(self.scenario)
-        if full or not self._picture.current(self.scenario, self._selected, found):
-            self.image.value = self._picture.draw(self.scenario, self._selected, found)
-        else:
-            self.image.value = self._picture.move(self._items[str(self._selected)].vertices)
+        self.image.value = self._picture.show(self.scenario, self._selected, found, rebuild=full)
+        scene = self.scenario
+        summary = (f"<b>{html.escape(scene.name, quote=False)}</b> · {len(scene.obstacles)} objects · "
+                   f"clutter {100 * scene.clutter:.0f} % — ")
         text = html.escape(self.issues_text(found), quote=False)
-        self.issues.value = f'<span style="color:#D55E00">{text}</span>' if found else text
+        self.issues.value = summary + (f'<span style="color:#D55E00">{text}</span>' if found else text)
         if self.result is not None and STALE not in self.result_line.value:
             self.result_line.value += html.escape(STALE, quote=False)
         self.plan_btn.disabled = bool(found)
