@@ -4,8 +4,8 @@ The issue's target: the editor redraws a moved object in under 150 ms. An object
 43 % paper room is dragged by its x slider, ``--moves`` steps of ``--step`` cm, each step
 through the path a slider event takes (the move, the room's problems, the picture, the
 issues line, the controls). The drag crosses into a neighbour, so a few steps change the
-room's problems and redraw the whole picture; the others only redraw the moved object over
-the saved background. A full redraw (what loading or selecting costs) is timed beside it,
+room's problems and redraw the world layer; the others only redraw the moved object over
+the saved world. A full redraw (what selecting or adding costs) is timed beside it,
 and a baseline measured in the same run — an empty Agg figure of the editor's picture size
 saved as PNG — gives ratios that are robust to how loaded the machine is.
 
@@ -56,22 +56,22 @@ def main() -> None:
     print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())} on {os.cpu_count()} cores")
     editor = RoomEditor(scenarios.paper_room(args.clutter / 100, args.seed, layout=args.layout))
     editor.object_picker.value = args.object
-    full_draws = 0
-    draw = editor._picture.draw
+    world_draws = 0
+    compose = editor._picture._compose
 
-    def counted(*a: object) -> bytes:
-        nonlocal full_draws
-        full_draws += 1
-        return draw(*a)  # type: ignore[arg-type]
+    def counted() -> None:
+        nonlocal world_draws
+        world_draws += 1
+        compose()
 
-    editor._picture.draw = counted  # type: ignore[method-assign]
+    editor._picture._compose = counted  # type: ignore[method-assign]
     x0 = editor.pose(args.object).x
     moves = []
     for i in range(1, args.moves + 1):
         t0 = time.perf_counter()
         editor.obj_x.value = x0 + i * args.step
         moves.append(time.perf_counter() - t0)
-    drag_full = full_draws
+    drag_world = world_draws
     fulls = []
     for _ in range(10):
         t0 = time.perf_counter()
@@ -81,12 +81,12 @@ def main() -> None:
     assert fig is not None
     base = statistics.median(_baseline(tuple(fig.get_size_inches()), editor._picture.dpi, 10))
     print(f"paper room {args.clutter:g} %, {args.layout}, seed {args.seed}: {args.moves} moves of "
-          f"{args.object} by {args.step:g} cm ({drag_full} of them changed the room's problems: "
-          f"full redraws); problems at the end: {editor.problems or 'none'}")
+          f"{args.object} by {args.step:g} cm ({drag_world} of them changed the room's problems and "
+          f"redrew the world layer); problems at the end: {editor.problems or 'none'}")
     print(f"baseline (empty {fig.get_size_inches()[0]:.1f} x {fig.get_size_inches()[1]:.1f} in figure "
           f"to PNG at {editor._picture.dpi} dpi): {1000 * base:.1f} ms")
     print(f"{'redraw':<22} {'n':>3} {'median ms':>10} {'p90 ms':>8} {'max ms':>8} {'median / baseline':>18}")
-    for name, ts in (("move (slider drag)", moves), ("full (load, select)", fulls)):
+    for name, ts in (("move (slider drag)", moves), ("full (select, add)", fulls)):
         med, p90, top = _stats(ts)
         print(f"{name:<22} {len(ts):>3} {med:>10.1f} {p90:>8.1f} {top:>8.1f} {med / (1000 * base):>18.2f}")
 
