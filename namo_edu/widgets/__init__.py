@@ -1,4 +1,4 @@
-"""ipywidgets explorers that replay search traces — never re-run the search (design §3).
+"""ipywidgets explorers that replay search traces — never re-run the search (design §3) — and a room editor.
 
 * :class:`SearchTreeExplorer` — Level 1 / Level 2 search trees beside the world, step by
   step (paper Sec. IV-B, IV-C, Figs. 3–4);
@@ -8,6 +8,13 @@
 * :class:`IDBFSExplorer` — one small tree per IDBFS depth limit (Sec. IV-C);
 * :class:`Compare` — the three planners on one room: a table of their results and their
   explorers stepped together (Sec. V).
+
+and one widget that edits instead of replaying:
+
+* :class:`RoomEditor` — build or change a room (add, move, rotate, resize, delete objects; set
+  the start and goal; load a paper room or a teaching scene; save a scenario file), see at
+  once whether it is valid (:func:`~namo_edu.widgets.editor.room_problems`), plan it and
+  step through the result in the explorer it opens.
 
 Every explorer has the controls ``|◀ first``, ``◀ Back``, ``Step ▶``, ``last ▶|``, Play with
 a speed, and a slider; it starts paused; ``step()``, ``back()``, ``goto(k)`` do what the
@@ -20,9 +27,11 @@ the offline player, which a static page shows in place of the live widget.
 
 from ._base import Explorer
 from .compare import Compare
+from .editor import RoomEditor
 from .idbfs import IDBFSExplorer
 from .placement import PlacementExplorer
 from .rrt import RRTExplorer
 from .search_tree import SearchTreeExplorer
 
-__all__ = ["Compare", "Explorer", "IDBFSExplorer", "PlacementExplorer", "RRTExplorer", "SearchTreeExplorer"]
+__all__ = ["Compare", "Explorer", "IDBFSExplorer", "PlacementExplorer", "RRTExplorer", "RoomEditor",
+           "SearchTreeExplorer"]
