@@ -83,7 +83,8 @@ nb_execution_raise_on_error = True  # a failing cell fails the build
 nb_execution_timeout = 300
 nb_execution_in_temp = True  # files a notebook writes do not land in docs/
 #: Notebooks the test suite has executed already (see copy_notebooks): rendered, not re-run.
-EXECUTED = Path(os.environ["NAMO_EDU_EXECUTED_NOTEBOOKS"]) if os.environ.get("NAMO_EDU_EXECUTED_NOTEBOOKS") else None
+_EXECUTED_ENV = os.environ.get("NAMO_EDU_EXECUTED_NOTEBOOKS")
+EXECUTED = Path(_EXECUTED_ENV) if _EXECUTED_ENV else None
 nb_execution_excludepatterns = ["tutorials/*.ipynb"] if EXECUTED is not None else []
 nb_merge_streams = True
 # A static page has no kernel: an explorer's buttons cannot step there, and its live view
@@ -235,7 +236,8 @@ def copy_notebooks() -> list[Path]:
     if EXECUTED is not None:
         missing = [p.name for p in sources if not (EXECUTED / p.name).is_file()]
         if missing:
-            raise RuntimeError(f"docs/conf.py: NAMO_EDU_EXECUTED_NOTEBOOKS: {EXECUTED} lacks {', '.join(missing)}")
+            raise RuntimeError(f"docs/conf.py: NAMO_EDU_EXECUTED_NOTEBOOKS: {EXECUTED} lacks "
+                               f"{', '.join(missing)}")
         sources = [EXECUTED / p.name for p in sources]
     names = {p.name for p in sources}
     for stale in TUTORIALS.glob("*.ipynb"):

@@ -13,6 +13,7 @@ the error as its last output, so that each test reports it in its own words.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 from pathlib import Path
@@ -37,10 +38,8 @@ def _execute(source: Path, target: Path, workdir: Path) -> None:
     try:
         client = nbclient.NotebookClient(nb, timeout=CELL_TIMEOUT, kernel_name="python3",
                                          resources={"metadata": {"path": str(NOTEBOOKS_DIR)}})
-        try:
-            client.execute()
-        except nbclient.exceptions.CellExecutionError:
-            pass  # the error is the failing cell's output; the tests read it there
+        with contextlib.suppress(nbclient.exceptions.CellExecutionError):
+            client.execute()  # an error is the failing cell's output: the tests read it there
     finally:
         for k, v in saved.items():
             if v is None:

@@ -34,15 +34,18 @@ def test_search_effort_counts_the_fig3_search(fig3_results: list[PlanResult]) ->
 def test_prune_rules_name_every_reason_the_planners_write() -> None:
     assert comparison.prune_rule("duplicate: this object was already pushed out of this region") == \
         "duplicate expansion"
-    assert comparison.prune_rule("o3 is already out of its region: no push needed") == "already out of its region"
-    assert comparison.prune_rule("the path overlaps shelf1, which cannot be pushed") == "footprint on a fixed object"
+    assert comparison.prune_rule("o3 is already out of its region: no push needed") == \
+        "already out of its region"
+    assert comparison.prune_rule("the path overlaps shelf1, which cannot be pushed") == \
+        "footprint on a fixed object"
     assert comparison.prune_rule("something new") == "other"
 
 
 def test_the_table_has_a_row_per_planner(fig3_results: list[PlanResult]) -> None:
     table = comparison.comparison_markdown(fig3_results).splitlines()
     assert len(table) == 5
-    assert table[3] == "| straight | yes | 2 | 87 | {:.1f} | 26.2 | o11, o13 |".format(fig3_results[1].stats["time_s"])
+    seconds = fig3_results[1].stats["time_s"]
+    assert table[3] == f"| straight | yes | 2 | 87 | {seconds:.1f} | 26.2 | o11, o13 |"
     effort = comparison.effort_markdown(fig3_results).splitlines()
     assert [row.split(" | ")[0] for row in effort[2:]] == ["| straight", "| mincol"]  # no baseline row
     assert effort[2].endswith("| 11 | 8.49e+07 |")
@@ -64,11 +67,13 @@ def test_compare_steps_every_explorer_together(fig3_results: list[PlanResult]) -
     assert w.table.value.count("<tr>") == 4
 
 
-def test_compare_shows_the_static_players(fig3_results: list[PlanResult], monkeypatch: pytest.MonkeyPatch) -> None:
+def test_compare_shows_the_static_players(fig3_results: list[PlanResult],
+                                          monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("NAMO_EDU_STATIC_PLAYER", "1")
     data = Compare(fig3_results)._repr_mimebundle_()
     html = (data[0] if isinstance(data, tuple) else data)["text/html"]
-    assert html.count('class="namo-player"') == 3 and html.index("<h4>rrt</h4>") < html.index("<h4>mincol</h4>")
+    assert html.count('class="namo-player"') == 3
+    assert html.index("<h4>rrt</h4>") < html.index("<h4>straight</h4>") < html.index("<h4>mincol</h4>")
 
 
 def test_compare_refuses_results_of_different_rooms(fig3_results: list[PlanResult]) -> None:

@@ -39,6 +39,7 @@ EXPECTED = [
     "07_minimal_collision.ipynb",
     "08_table_one.ipynb",
     "09_reproducing_table_one.ipynb",
+    "10_side_by_side.ipynb",
 ]
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
@@ -73,6 +74,11 @@ EXPECT: dict[str, dict[str, Any]] = {
     "09": {"mimes": {"text/markdown", "image/png"},
            "text": [r"\| rrt \|", r"\| straight \|", r"\| mincol \|", r"the package's default reading: ",
                     r"Closest to the paper's Table I: "]},
+    # The Compare widget holds one explorer per planner; the first opens at its first step.
+    "10": {"mimes": {WIDGET_VIEW, "text/markdown"}, "header": r"step 1/\d+$",
+           "text": [r"\| straight \| (yes|no)", r"\| mincol \| \d+ \| \d+ \| \d+ \|",
+                    r"the exhaustive tree has \(ng\)\^n = [\d.]+e\+\d+ nodes",
+                    r"straight-line search simulated \d+ pushes"]},
 }
 
 
@@ -88,7 +94,7 @@ def _ids(paths: list[Path]) -> list[str]:
     return [p.stem for p in paths]
 
 
-def test_the_nine_notebooks_are_there() -> None:
+def test_the_ten_notebooks_are_there() -> None:
     assert [p.name for p in NOTEBOOKS] == EXPECTED
     assert set(EXPECT) == {_stem(p) for p in NOTEBOOKS}
 

@@ -2,7 +2,8 @@
 
 ``fixtures/plans_saved.json`` holds plans on the paper rooms (every clutter level, the
 default reading for every planner and the original grid for the push planners), written by
-``fixtures/save_plans.py`` (the baseline at 18, 49 and 56 % only: see there) from the code as it was before the search, the RRT and the
+``fixtures/save_plans.py`` (the baseline at 18, 49 and 56 % only: see there) from the code
+as it was before the search, the RRT and the
 physics were restructured. Each is replanned here and compared field by field: success,
 every push (object, angle, distance, level), the robot path, the final obstacle poses and
 the number of pushes simulated. Floats are compared to 1e-9 (a JSON round trip is exact;
