@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -194,6 +194,47 @@ class PhysicsSettings:
                                        f"must be a positive distance (cm) or None, got {cap!r}")
 
 
+#: ``termination_fn(hit, touched, clear, at_cap) -> status or None`` (see :func:`push_termination`).
+TerminationFn = Callable[[bool, bool, bool, bool], "PushStatus | None"]
+
+
+def push_termination(hit: bool, touched: bool, clear: bool, at_cap: bool) -> PushStatus | None:
+    """The paper's termination rules for a push, asked after every simulation step (Sec. IV-B).
+
+    Parameters
+    ----------
+    hit
+        The pushed object (or the pusher) has collided with a wall or an object that cannot
+        be pushed — rule (1).
+    touched
+        Contact rule ``stop`` (design §1.1): the pushed object has set another object moving.
+    clear
+        The pushed object no longer overlaps the region to clear — rule (2).
+    at_cap
+        The pusher has travelled the push's distance cap (design §1.1) — rule (3).
+
+    Returns
+    -------
+    str or None
+        ``"blocked"``, ``"cleared"`` or ``"capped"``, the first rule that holds in that
+        order; None while the push goes on.
+
+    Examples
+    --------
+    >>> push_termination(hit=False, touched=False, clear=True, at_cap=True)
+    'cleared'
+    >>> push_termination(False, False, False, False) is None
+    True
+    """
+    if hit or touched:
+        return "blocked"  # Sec. IV-B: termination (1); "stop": O_j touched an object
+    if clear:
+        return "cleared"  # Sec. IV-B: termination (2), O_j ∩ region = ∅
+    if at_cap:
+        return "capped"  # termination (3), ours (design §1.1): the distance cap
+    return None
+
+
 class World:
     """One live pymunk space for ``scenario``; :meth:`simulate_push` runs pushes in it.
 
@@ -207,6 +248,10 @@ class World:
         The room, the objects (fixed ones become part of the static walls) and the pusher.
     settings
         Simulation parameters; :class:`PhysicsSettings` defaults if None.
+    termination_fn
+        The termination rules, asked after every step of a push (see
+        :func:`push_termination`, the default); an exercise passes a learner's own
+        (:mod:`namo_edu.exercises`).
 
     Examples
     --------
@@ -218,8 +263,10 @@ class World:
     ('blocked', 'wall', ('o13',))
     """
 
-    def __init__(self, scenario: Scenario, settings: PhysicsSettings | None = None) -> None:
+    def __init__(self, scenario: Scenario, settings: PhysicsSettings | None = None, *,
+                 termination_fn: TerminationFn | None = None) -> None:
         self.scenario = scenario
+        self.termination_fn: TerminationFn = termination_fn or push_termination
         self.settings = s = settings or PhysicsSettings()
         self._cp = cp = _chipmunk.backend()
         self.space = space = self._new_space()
@@ -775,31 +822,26 @@ class World:
         ux, uy = self._push_dir
         step_len = s.speed * s.dt
         limit = self.safety_limit if cap is None else cap
-        # Termination (3), ours (design §1.1): the distance cap, or the safety limit.
-        n_max = max(1, math.ceil(limit / step_len - 1e-9))
+        n_max = max(1, math.ceil(limit / step_len - 1e-9))  # where rule (3) applies
+        # However a termination_fn decides, a push ends once the pusher has left the room.
+        n_out = max(n_max, math.ceil(self.safety_limit / step_len - 1e-9))
         frames: list[Frame] = [self._frame(0.0, start)]
-        status: PushStatus = "capped"
+        status: PushStatus | None = None
         n = 0
-        cspace, dt = self._cspace, s.dt
+        cspace, dt, rule = self._cspace, s.dt, self.termination_fn
         self._driving = self._opening = True
-        while n < n_max:
+        while status is None and n < n_out:
             step(cspace, dt)  # Space.step without pymunk's add/remove queue
             n += 1
             self._opening = False
-            if self._hit_wall:
-                status = "blocked"  # Sec. IV-B: termination (1), a wall or an unpushable object
-                break
-            if self._stop_rule and self._resting and self._contact_stop is None:
+            if self._stop_rule and self._resting and self._contact_stop is None and not self._hit_wall:
                 self._resting_moved()
-            if self._contact_stop is not None:
-                status = "blocked"  # contact rule "stop" (design §1.1; Sec. IV-B): O_j touched an object
-                break
-            if region is not None and self._region_contacts <= 0:
-                status = "cleared"  # Sec. IV-B: termination (2), O_j ∩ footprint = ∅
-                break
-            if n % s.frame_every == 0:
+            status = rule(self._hit_wall, self._contact_stop is not None,
+                          region is not None and self._region_contacts <= 0, n >= n_max)
+            if status in (None, "capped") and n % s.frame_every == 0:
                 d = n * step_len
                 frames.append(self._frame(n * s.dt, Pose(start.x + ux * d, start.y + uy * d, start.theta)))
+        status = status or "capped"  # the pusher left the room
         self._driving = False
         self.steps_taken = n
         distance = self._travel(min(limit, n * step_len))
