@@ -15,6 +15,7 @@ little overlap are likely but not certain. Zero overlap means a path that needs 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -210,8 +211,39 @@ def path_mask(path: PathSpec, angle: float, resolution: float) -> NDArray[np.flo
     return np.asarray(inside, dtype=np.float64)
 
 
-def _convolve(grid: NDArray[np.float64], mask: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Correlation of ``grid`` with the centred ``mask``, same shape as ``grid`` (zero padded)."""
+#: ``convolve_fn(grid, mask) -> map``: what :func:`overlap_maps` combines the grid and a mask with.
+ConvolveFn = Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]]
+
+
+def correlate(grid: NDArray[np.float64], mask: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The overlap map: ``grid`` correlated with the centred ``mask``, zero padded (Sec. IV-A).
+
+    Cell ``(i, j)`` of the result counts the occupied cells under the mask centred on cell
+    ``(i, j)``: ``Σ_{u,v} grid[i + u, j + v] · mask[u + h, v + w]`` over the mask's rows
+    ``u = −h … h`` and columns ``v = −w … w`` (``h, w`` half its height and width), cells
+    outside the grid counting 0. The paper calls it a convolution; with a mask symmetric
+    under a half turn, as the straight path's is, the two are the same. Computed with FFTs.
+
+    Parameters
+    ----------
+    grid
+        The occupancy grid (1 occupied, 0 free).
+    mask
+        The path mask, odd height and width, centred.
+
+    Returns
+    -------
+    numpy.ndarray
+        Same shape as ``grid``: occupied cells under the mask at each centre (whole numbers).
+
+    Examples
+    --------
+    >>> grid = np.zeros((3, 4)); grid[1, 2] = 1.0
+    >>> correlate(grid, np.ones((1, 3)))
+    array([[0., 0., 0., 0.],
+           [0., 1., 1., 1.],
+           [0., 0., 0., 0.]])
+    """
     gh, gw = grid.shape
     mh, mw = mask.shape
     sh, sw = gh + mh - 1, gw + mw - 1
@@ -219,7 +251,7 @@ def _convolve(grid: NDArray[np.float64], mask: NDArray[np.float64]) -> NDArray[n
     full = np.fft.irfft2(f, (sh, sw))
     oy, ox = mh // 2, mw // 2
     # The map counts cells: round away the FFT's noise, so a clear placement reads exactly 0.
-    return np.asarray(np.rint(full[oy:oy + gh, ox:ox + gw]), dtype=np.float64)
+    return np.asarray(np.rint(full[oy:oy + gh, ox:ox + gw]) + 0.0, dtype=np.float64)  # + 0.0: no −0
 
 
 def candidate_angles(path: PathSpec, room: Room, step: float = math.radians(2.0)) -> NDArray[np.float64]:
@@ -266,7 +298,7 @@ def candidate_angles(path: PathSpec, room: Room, step: float = math.radians(2.0)
 
 def overlap_maps(
     scenario: Scenario, state: WorldState | None = None, *, resolution: float = 0.2,
-    angles: NDArray[np.float64] | None = None,
+    angles: NDArray[np.float64] | None = None, convolve_fn: ConvolveFn = correlate,
 ) -> OverlapMaps:
     """Occupancy grid ⊛ path mask = overlap area of every placement (Sec. IV-A, Fig. 2).
 
@@ -280,6 +312,9 @@ def overlap_maps(
         The grid's cell size (cm).
     angles
         The angles to try (rad); :func:`candidate_angles` if None.
+    convolve_fn
+        ``convolve_fn(grid, mask)``: the cells under the mask at every centre
+        (:func:`correlate`; an exercise passes a learner's own, :mod:`namo_edu.exercises`).
 
     Returns
     -------
@@ -306,7 +341,7 @@ def overlap_maps(
     for a in angs:
         m = path_mask(path, float(a), resolution)
         masks.append(m)
-        maps.append(_convolve(occ, m) * resolution**2)
+        maps.append(np.asarray(convolve_fn(occ, m), dtype=np.float64) * resolution**2)
         c, s = math.cos(a), math.sin(a)
         ex = half * abs(c) + 0.5 * path.width * abs(s)
         ey = half * abs(s) + 0.5 * path.width * abs(c)
