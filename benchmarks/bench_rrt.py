@@ -29,7 +29,8 @@ import shapely
 
 from namo_edu import scenarios
 from namo_edu.geometry import CollisionChecker
-from namo_edu.model import Pose, rectangle
+from namo_edu.model import Pose
+from namo_edu.polygon import rectangle
 from namo_edu.rrt import plan_path
 
 SETTINGS = [(0.18, 0.8), (0.37, 0.5), (0.43, 0.4), (0.49, 0.3)]  # (clutter, side scale)

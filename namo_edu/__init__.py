@@ -33,18 +33,8 @@ Examples
 (True, ('o11', 'o12', 'o13', 'o14'))
 """
 
-from .model import (
-    NamoError,
-    Obstacle,
-    Pose,
-    Push,
-    PushOutcome,
-    Scenario,
-    ScenarioError,
-    WorldState,
-    load_scenario,
-    save_scenario,
-)
+from .files import load_scenario, save_scenario
+from .model import NamoError, Obstacle, Pose, Push, PushOutcome, Scenario, ScenarioError, WorldState
 
 __version__ = "0.1.0"
 

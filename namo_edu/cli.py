@@ -15,12 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
 from . import __version__
-from .model import (
-    NamoError,
-    Push,
-    PushOutcome,
-    Scenario,
-    WorldState,
+from .files import (
     load_scenario,
     parse_json_text,
     push_outcome_to_dict,
@@ -28,6 +23,7 @@ from .model import (
     save_scenario,
     write_json_atomic,
 )
+from .model import NamoError, Push, PushOutcome, Scenario, WorldState
 
 if TYPE_CHECKING:
     from .readings import Reading
@@ -696,8 +692,9 @@ def _file_format(path: str) -> Any:
 
 
 def _plan_figure(scene: Scenario, path: str) -> Any:
+    from .files import state_from_polygons
     from .geometry import straight_path
-    from .model import PathSpec, state_from_polygons
+    from .model import PathSpec
     from .validate import load_plan
     from .viz import world_figure
 

@@ -31,7 +31,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from .model import NamoError, atomic_path
+from .files import atomic_path
+from .model import NamoError
 
 #: The record, in the learner's folder, of what was copied there: ``{"files": {name: sha256}}``.
 MANIFEST = ".namo-edu-notebooks.json"

@@ -49,8 +49,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Any, NamedTuple
 
-from .model import NamoError, Pose, Scenario, WorldState, atomic_path, polygon_centroid, write_json_atomic
+from .files import atomic_path, write_json_atomic
+from .model import NamoError, Pose, Scenario, WorldState
 from .planners import PLANNERS, PlanResult, plan, plan_to_dict
+from .polygon import polygon_centroid
 from .push_search import SearchSettings
 from .readings import DEFAULT, Reading, reading_text
 from .scenarios import PAPER_CLUTTER

@@ -24,18 +24,8 @@ from numpy.typing import NDArray
 from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
-from .model import (
-    AREA_EPS,
-    PathSpec,
-    Point,
-    Pose,
-    RobotSpec,
-    Room,
-    Scenario,
-    WorldState,
-    polygon_signed_area,
-    rectangle,
-)
+from .model import PathSpec, Pose, RobotSpec, Room, Scenario, WorldState
+from .polygon import AREA_EPS, Point, polygon_signed_area, rectangle
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -218,7 +208,7 @@ def overlap_area(a: BaseGeometry, b: BaseGeometry) -> float:
 
 
 def overlapping(scenario: Scenario, state: WorldState, region: BaseGeometry) -> tuple[str, ...]:
-    """Names of the objects whose overlap with ``region`` exceeds :data:`~namo_edu.model.AREA_EPS`.
+    """Names of the objects whose overlap with ``region`` exceeds :data:`~namo_edu.polygon.AREA_EPS`.
 
     With a footprint as ``region`` these are the sub-goals; a sub-goal succeeds when their
     number goes down (paper Sec. IV-C).

@@ -47,7 +47,7 @@ from .experiments import (
     paper_cell,
     summarise,
 )
-from .model import atomic_path
+from .files import atomic_path
 from .planners import PLANNERS
 from .readings import Reading, reading_text
 from .scenarios import PAPER_CLUTTER

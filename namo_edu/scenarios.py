@@ -22,7 +22,8 @@ import numpy as np
 import shapely
 
 from .geometry import CollisionChecker
-from .model import Obstacle, Pose, Room, Scenario, ScenarioError, WorldState, polygons_overlap, rectangle
+from .model import Obstacle, Pose, Room, Scenario, ScenarioError, WorldState
+from .polygon import polygons_overlap, rectangle
 
 #: The clutter levels of the paper's experiments (Sec. V, Table I), as fractions.
 PAPER_CLUTTER = (0.18, 0.37, 0.43, 0.49, 0.56)

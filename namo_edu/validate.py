@@ -28,19 +28,9 @@ from typing import Any
 
 import shapely
 
-from .model import (
-    AREA_EPS,
-    PLAN_FORMAT,
-    NamoError,
-    Obstacle,
-    Point,
-    Pose,
-    Scenario,
-    parse_json_text,
-    polygon_signed_area,
-    read_text,
-    rectangle,
-)
+from .files import PLAN_FORMAT, parse_json_text, read_text
+from .model import NamoError, Obstacle, Pose, Scenario
+from .polygon import AREA_EPS, Point, polygon_signed_area, rectangle
 
 TOUCH = 0.01  # resting contacts sit at most this far (cm) inside each other or a wall
 ZONE = 2.0
@@ -290,7 +280,7 @@ def validate_plan(scenario: Scenario, data: dict[str, Any], *, stationary: bool 
     A straight-line "plan" whose corridor runs over two objects:
 
     >>> from namo_edu import scenarios
-    >>> from namo_edu.model import obstacles_to_list
+    >>> from namo_edu.files import obstacles_to_list
     >>> scene = scenarios.fig3_scene()
     >>> doc = {"format": "namo-edu/plan@1", "scenario": "fig3", "planner": "straight",
     ...        "success": True, "pushes": [],

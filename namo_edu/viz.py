@@ -38,18 +38,9 @@ from collections.abc import Collection, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .model import (
-    Frame,
-    Point,
-    Pose,
-    PushOutcome,
-    RobotSpec,
-    Scenario,
-    WorldState,
-    atomic_path,
-    polygon_centroid,
-    rectangle,
-)
+from .files import atomic_path
+from .model import Frame, Pose, PushOutcome, RobotSpec, Scenario, WorldState
+from .polygon import Point, polygon_centroid, rectangle
 
 if TYPE_CHECKING:
     from matplotlib.artist import Artist

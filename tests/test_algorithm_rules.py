@@ -46,8 +46,9 @@ from shapely.geometry.base import BaseGeometry
 
 from namo_edu import scenarios
 from namo_edu.geometry import overlapping, push_sweep
-from namo_edu.model import AREA_EPS, Obstacle, Pose, Push, PushOutcome, PushStatus, Scenario, WorldState
+from namo_edu.model import Obstacle, Pose, Push, PushOutcome, PushStatus, Scenario, WorldState
 from namo_edu.planners import PlanResult, plan
+from namo_edu.polygon import AREA_EPS
 from namo_edu.push_search import Budget, ClearResult, PushSearch, SearchSettings, free_travel
 from namo_edu.rrt import RRTResult, interpolate, plan_path, shrink_scales, shrinking_rrt
 from namo_edu.trace import SearchTrace, TraceNode

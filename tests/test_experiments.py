@@ -21,8 +21,9 @@ import pytest
 
 from namo_edu import experiments as ex
 from namo_edu.experiments import ROW_KEYS, ExperimentError, Summary, Trial
-from namo_edu.model import NamoError, Pose, polygon_centroid
+from namo_edu.model import NamoError, Pose
 from namo_edu.planners import plan, plan_to_dict
+from namo_edu.polygon import polygon_centroid
 from namo_edu.push_search import SearchSettings
 from namo_edu.readings import DEFAULT
 from namo_edu.scenarios import paper_room

@@ -35,15 +35,8 @@ from namo_edu.geometry import (
     swept_body,
     swept_region,
 )
-from namo_edu.model import (
-    AREA_EPS,
-    Obstacle,
-    PathSpec,
-    Pose,
-    RobotSpec,
-    Scenario,
-    WorldState,
-)
+from namo_edu.model import Obstacle, PathSpec, Pose, RobotSpec, Scenario, WorldState
+from namo_edu.polygon import AREA_EPS
 
 SETTINGS = settings(
     max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow]
@@ -53,7 +46,7 @@ SETTINGS = settings(
 
 
 def corners(x: float, y: float, theta: float, length: float, width: float) -> np.ndarray:
-    """The rectangle's corners, computed here (not with namo_edu.model.rectangle)."""
+    """The rectangle's corners, computed here (not with namo_edu.polygon.rectangle)."""
     c, s = math.cos(theta), math.sin(theta)
     local = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * [length / 2, width / 2]
     rot = np.array([[c, -s], [s, c]])

@@ -14,7 +14,7 @@ import pytest
 
 from namo_edu import NamoError, Obstacle, Pose, Push, Scenario
 from namo_edu.cli import main
-from namo_edu.model import save_scenario, state_from_polygons
+from namo_edu.files import save_scenario, state_from_polygons
 from namo_edu.physics import PushError, World
 from namo_edu.planners import PlanError, plan, plan_to_dict
 from namo_edu.scenarios import fig3_scene

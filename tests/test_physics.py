@@ -13,8 +13,8 @@ from hypothesis import strategies as st
 
 from namo_edu import Obstacle, Pose, Push, Scenario, WorldState, scenarios
 from namo_edu.geometry import outside_distance, penetration_depth
-from namo_edu.model import rectangle
 from namo_edu.physics import PhysicsSettings, World, backoff_distance
+from namo_edu.polygon import rectangle
 
 STEP = PhysicsSettings().speed * PhysicsSettings().dt  # pusher travel per step (cm)
 TOUCH = 0.01  # resting contacts sit this close inside each other at most (cm)

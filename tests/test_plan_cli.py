@@ -27,7 +27,7 @@ from typing import Any
 
 import pytest
 
-from namo_edu.model import PLAN_FORMAT, load_scenario
+from namo_edu.files import PLAN_FORMAT, load_scenario
 from namo_edu.validate import check_plan_document, validate_plan
 
 ENV = {**os.environ, "MPLBACKEND": "Agg"}

@@ -9,8 +9,8 @@ import shapely
 
 from namo_edu import scenarios
 from namo_edu.geometry import overlapping
-from namo_edu.model import rectangle
 from namo_edu.planners import path_footprint, plan, plan_to_dict
+from namo_edu.polygon import rectangle
 from namo_edu.readings import Reading
 from namo_edu.validate import check_plan_document, validate_plan
 from namo_edu.views import step_ends

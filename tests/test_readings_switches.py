@@ -17,10 +17,12 @@ from shapely.geometry.base import BaseGeometry
 
 from namo_edu import Obstacle, Pose, Push, PushOutcome, Scenario, WorldState, scenarios
 from namo_edu.cli import UsageError, _read_push_file, main
+from namo_edu.files import load_scenario, save_scenario, scenario_to_dict
 from namo_edu.geometry import penetration_depth
-from namo_edu.model import ScenarioError, load_scenario, rectangle, save_scenario, scenario_to_dict
+from namo_edu.model import ScenarioError
 from namo_edu.physics import PhysicsSettings, PhysicsSettingsError, World
 from namo_edu.planners import plan
+from namo_edu.polygon import rectangle
 from namo_edu.push_search import Budget, PushSearch, SearchSettings, free_travel
 from namo_edu.readings import DEFAULT
 from namo_edu.scenarios import GAP, PAPER_ROOM, ZONE, paper_room, sample_end_pose

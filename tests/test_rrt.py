@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from namo_edu import Obstacle, Pose, Scenario, scenarios
 from namo_edu.geometry import CollisionChecker
-from namo_edu.model import rectangle
+from namo_edu.polygon import rectangle
 from namo_edu.rrt import Tree, interpolate, plan_path, shrink_scales, shrinking_rrt, wrap
 
 RES = 0.1

@@ -27,20 +27,8 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from namo_edu import scenarios
-from namo_edu.model import (
-    SCENARIO_FORMAT,
-    Obstacle,
-    PathSpec,
-    Pose,
-    PusherSpec,
-    RobotSpec,
-    Scenario,
-    ScenarioError,
-    load_scenario,
-    save_scenario,
-    scenario_from_dict,
-    scenario_to_dict,
-)
+from namo_edu.files import SCENARIO_FORMAT, load_scenario, save_scenario, scenario_from_dict, scenario_to_dict
+from namo_edu.model import Obstacle, PathSpec, Pose, PusherSpec, RobotSpec, Scenario, ScenarioError
 
 # ---------------------------------------------------------------------------- the contract
 

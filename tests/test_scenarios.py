@@ -20,17 +20,10 @@ import shapely
 from shapely.geometry import Polygon, box
 
 from namo_edu import scenarios
+from namo_edu.files import load_scenario, save_scenario, scenario_from_dict, scenario_to_dict
 from namo_edu.geometry import CollisionChecker, robot_body
-from namo_edu.model import (
-    Pose,
-    Scenario,
-    ScenarioError,
-    load_scenario,
-    polygons_overlap,
-    save_scenario,
-    scenario_from_dict,
-    scenario_to_dict,
-)
+from namo_edu.model import Pose, Scenario, ScenarioError
+from namo_edu.polygon import polygons_overlap
 from namo_edu.scenarios import GAP, PAPER_CLUTTER, PAPER_ROOM, ZONE, paper_room
 
 ROOM_AREA = 19.0 * 38.0  # 722 cm²

@@ -22,8 +22,9 @@ from PIL import Image  # noqa: E402
 
 from namo_edu import viz  # noqa: E402
 from namo_edu.geometry import straight_path  # noqa: E402
-from namo_edu.model import Obstacle, Pose, Push, PushOutcome, Scenario, rectangle  # noqa: E402
+from namo_edu.model import Obstacle, Pose, Push, PushOutcome, Scenario  # noqa: E402
 from namo_edu.physics import World  # noqa: E402
+from namo_edu.polygon import rectangle  # noqa: E402
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 

@@ -19,7 +19,7 @@ from typing import Any
 import ipywidgets as W
 
 from .. import pseudocode as pc
-from ..model import atomic_path
+from ..files import atomic_path
 from ._player import PLAYER_BUDGET, player_fragment, player_page
 
 #: Set to ``1`` in a kernel's environment to make explorers also display their offline
