@@ -6,8 +6,9 @@ world, with search traces that notebooks and widgets replay step by step.
 
 The modules, bottom layer first (design §3); units are cm, rad and s throughout:
 
-* :mod:`namo_edu.model` — scenarios, poses, world states, pushes and their JSON files
-  (paper Sec. III);
+* :mod:`namo_edu.polygon` — polygon maths: areas, centroids, convexity, overlap;
+* :mod:`namo_edu.model` — scenarios, poses, world states and pushes (paper Sec. III);
+  :mod:`namo_edu.files` — their JSON files;
 * :mod:`namo_edu.geometry` — footprints, overlaps, swept regions, collision checks;
 * :mod:`namo_edu.physics` — the only pymunk user: one simulated push (Sec. IV-B, V);
 * :mod:`namo_edu.scenarios` — the paper's experiment room (Sec. V) and teaching scenes;
@@ -20,7 +21,9 @@ The modules, bottom layer first (design §3); units are cm, rad and s throughout
 * :mod:`namo_edu.trace` — the search trace every planner records;
 * :mod:`namo_edu.readings` — the readings of the paper's open points, as named switches
   (design §1.1);
-* :mod:`namo_edu.experiments` — Table I (Sec. V); :mod:`namo_edu.reports` — Table I under
+* :mod:`namo_edu.trials`, :mod:`namo_edu.runner`, :mod:`namo_edu.tables` — Table I's trials,
+  their resumable runner and the table beside the paper's (Sec. V), all three re-exported
+  by :mod:`namo_edu.experiments`; :mod:`namo_edu.reports` — Table I under
   each reading beside the paper's; :mod:`namo_edu.viz` — drawing;
   :mod:`namo_edu.cli` — the ``namo-edu`` command.
 

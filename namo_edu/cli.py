@@ -450,7 +450,7 @@ def _run_options(args: argparse.Namespace, source: str, base: Any) -> tuple[list
 @contextlib.contextmanager
 def _run_errors(source: str, out: str) -> Iterator[None]:
     """An experiment's refusal of an option, as a usage error naming the option."""
-    from .experiments import ExperimentError
+    from .trials import ExperimentError
 
     options = {"planners": "--planners", "clutter": "--clutter", "n_trials": "--trials",
                "ablations": "--ablations", "out_dir": "-o", "jobs": "--jobs"}
@@ -509,7 +509,7 @@ def cmd_readings(args: argparse.Namespace) -> int:
     flipped alone, then a few combinations — or those of them named by ``--readings``; the
     base is
     :data:`~namo_edu.readings.DEFAULT` with the switches given. They run in one folder
-    (:func:`~namo_edu.experiments.run_readings`: a planner's trial is shared by the
+    (:func:`~namo_edu.runner.run_readings`: a planner's trial is shared by the
     readings that agree on the switches that can change it), then
     :func:`~namo_edu.reports.write_readings_report` writes ``readings.md`` and
     ``readings.png`` there.

@@ -13,12 +13,12 @@ distance and an ordering test declared before the sweep, and writes them side by
   ``readings.png`` (:func:`plot_readings`).
 
 Our successes are scaled to the paper's 10 trials per cell (``10 · k / n``), so runs of
-any trial count compare. The tables reuse :func:`~namo_edu.experiments.summarise` and
-:func:`~namo_edu.experiments.wilson_interval`.
+any trial count compare. The tables reuse :func:`~namo_edu.tables.summarise` and
+:func:`~namo_edu.tables.wilson_interval`.
 
 Examples
 --------
->>> from namo_edu.experiments import ROW_KEYS
+>>> from namo_edu.trials import ROW_KEYS
 >>> rows = [{**dict.fromkeys(ROW_KEYS), "planner": "straight", "ablation": "none", "layout": "grid",
 ...          "clutter": 0.37, "trial": i, "seed": i, "success": i < 2, "time_s": 1.0, "pushes": 0}
 ...         for i in range(10)]
@@ -34,23 +34,13 @@ from fractions import Fraction
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .experiments import (
-    PAPER_NAMES,
-    PAPER_TABLE_I,
-    PAPER_TRIALS,
-    ExperimentError,
-    Summary,
-    _pct,
-    _prepare_folder,
-    _seed_range,
-    load_rows,
-    paper_cell,
-    summarise,
-)
 from .files import atomic_path
 from .planners import PLANNERS
 from .readings import Reading, reading_text
+from .runner import _prepare_folder, load_rows
 from .scenarios import PAPER_CLUTTER
+from .tables import PAPER_NAMES, PAPER_TABLE_I, Summary, _pct, _seed_range, paper_cell, summarise
+from .trials import PAPER_TRIALS, ExperimentError
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -104,7 +94,7 @@ def distance_to_paper(rows: Sequence[Mapping[str, Any]]) -> float:
     Parameters
     ----------
     rows
-        Result rows of one reading (:data:`~namo_edu.experiments.ROW_KEYS`), one layout.
+        Result rows of one reading (:data:`~namo_edu.trials.ROW_KEYS`), one layout.
 
     Returns
     -------
@@ -115,7 +105,7 @@ def distance_to_paper(rows: Sequence[Mapping[str, Any]]) -> float:
     ------
     ExperimentError
         For rows that cover none of the paper's cells, or that
-        :func:`~namo_edu.experiments.summarise` refuses.
+        :func:`~namo_edu.tables.summarise` refuses.
     """
     return float(_distance(rows, "distance_to_paper")[0])
 
@@ -139,7 +129,7 @@ def paper_ordering(rows: Sequence[Mapping[str, Any]]) -> bool:
     ------
     ExperimentError
         For rows without one of the three cells, or that
-        :func:`~namo_edu.experiments.summarise` refuses.
+        :func:`~namo_edu.tables.summarise` refuses.
     """
     cells = _scaled(rows)
     missing = [f"{p} at {_pct(c)} %" for p, c, _, _ in _ORDERING if (p, c) not in cells]
@@ -177,7 +167,7 @@ def closest_reading(
     Parameters
     ----------
     results
-        Reading name → its rows (:func:`~namo_edu.experiments.run_readings`).
+        Reading name → its rows (:func:`~namo_edu.runner.run_readings`).
     readings
         The readings to choose among.
     allowed
@@ -246,7 +236,7 @@ def write_readings_report(
     Parameters
     ----------
     results
-        Reading name → its rows (:func:`~namo_edu.experiments.run_readings`).
+        Reading name → its rows (:func:`~namo_edu.runner.run_readings`).
     readings
         The readings, in the report's order.
     out_dir
@@ -261,7 +251,7 @@ def write_readings_report(
     ------
     ExperimentError
         For no readings, a reading without rows, rows that cover none of the paper's cells
-        or that :func:`~namo_edu.experiments.summarise` refuses, or a folder that cannot be
+        or that :func:`~namo_edu.tables.summarise` refuses, or a folder that cannot be
         written.
     """
     _check_results(results, readings, "write_readings_report")
@@ -356,7 +346,7 @@ def summary_table(results: Mapping[str, Sequence[Mapping[str, Any]]], readings: 
 def saved_results(
     folder: str | os.PathLike[str], readings: Sequence[Reading], n_trials: int = PAPER_TRIALS,
 ) -> dict[str, list[dict[str, Any]]]:
-    """The rows a readings run saved, by reading: what :func:`~namo_edu.experiments.run_readings` returned.
+    """The rows a readings run saved, by reading: what :func:`~namo_edu.runner.run_readings` returned.
 
     Parameters
     ----------
@@ -377,7 +367,7 @@ def saved_results(
     ExperimentError
         If a trial of a reading has no row in the folder.
     """
-    from .experiments import row_key, trials
+    from .trials import row_key, trials
 
     saved = {row_key(r): r for r in load_rows(folder)}
     out: dict[str, list[dict[str, Any]]] = {}
@@ -596,7 +586,7 @@ def plot_readings(
     ------
     ExperimentError
         For no readings, a reading without rows, rows
-        :func:`~namo_edu.experiments.summarise` refuses, or a folder that cannot be written.
+        :func:`~namo_edu.tables.summarise` refuses, or a folder that cannot be written.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure

@@ -20,6 +20,7 @@ from typing import Any
 import pytest
 
 from namo_edu import experiments as ex
+from namo_edu import trials as trials_module
 from namo_edu.experiments import ROW_KEYS, ExperimentError, Summary, Trial
 from namo_edu.model import NamoError, Pose
 from namo_edu.planners import plan, plan_to_dict
@@ -117,7 +118,7 @@ def test_row_metrics_match_the_plan_file() -> None:
 
 def test_a_success_that_the_validator_rejects_is_a_failure(monkeypatch: pytest.MonkeyPatch) -> None:
     problem = "condition 1: o3 and o4 overlap (0.5000 cm deep)"
-    monkeypatch.setattr(ex, "validate_plan", lambda scene, doc: Validation(False, (problem,), ()))
+    monkeypatch.setattr(trials_module, "validate_plan", lambda scene, doc: Validation(False, (problem,), ()))
     row = ex.run_trial(CHEAP[1], FAST)
     assert (row["success"], row["validated"]) == (False, False)
     assert row["reason"] == f"the validator rejected the plan: {problem}"
