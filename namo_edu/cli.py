@@ -926,11 +926,19 @@ def build_parser() -> argparse.ArgumentParser:
     >>> args.planner, args.seed, args.max_level, args.func.__name__
     ('straight', 0, 3, 'cmd_plan')
     """
-    from .readings import DEFAULT, for_plan_files
-
     p = _Parser(prog="namo-edu", description="Joint path and push planning among movable obstacles.")
     p.add_argument("--version", action="version", version=f"namo-edu {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    _add_scenario_and_push(sub)
+    _add_plan(sub)
+    _add_tables(sub)
+    _add_checks_and_pictures(sub)
+    return p
+
+
+def _add_scenario_and_push(sub: argparse._SubParsersAction[_Parser]) -> None:
+    """The ``scenario`` and ``push`` sub-commands."""
+    from .readings import DEFAULT
 
     sc = sub.add_parser("scenario", help="write a paper room (or a teaching scene) as a scenario file")
     sc.add_argument("--clutter", type=float, default=0.37, help="object area / room area (0.37 or 37)")
@@ -953,6 +961,11 @@ def build_parser() -> argparse.ArgumentParser:
     pu.add_argument("-o", "--output", required=True)
     pu.set_defaults(func=cmd_push)
 
+
+def _add_plan(sub: argparse._SubParsersAction[_Parser]) -> None:
+    """The ``plan`` sub-command: the planner, its search settings and the reading."""
+    from .readings import DEFAULT, for_plan_files
+
     pl = sub.add_parser("plan", help="plan a path and its pushes; write a plan file")
     pl.add_argument("scenario")
     pl.add_argument("--planner", default="straight", help="rrt, straight or mincol")
@@ -973,6 +986,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_reading_options(pl, PLAN_SWITCHES, for_plan_files(DEFAULT))
     pl.set_defaults(func=cmd_plan)
 
+
+def _add_tables(sub: argparse._SubParsersAction[_Parser]) -> None:
+    """The ``table`` and ``readings`` sub-commands (Table I, Sec. V)."""
     ta = sub.add_parser("table", help="reproduce the paper's Table I (resumable)")
     _add_run_options(ta, "paper: 10")
     ta.add_argument("--ablations", help="also run: no-level2,no-shrink,no-idbfs")
@@ -990,6 +1006,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_reading_options(rd, ALL_SWITCHES)
     rd.set_defaults(func=cmd_readings)
 
+
+def _add_checks_and_pictures(sub: argparse._SubParsersAction[_Parser]) -> None:
+    """The ``validate``, ``show``, ``export``, ``demo`` and ``notebooks`` sub-commands."""
     va = sub.add_parser("validate", help="re-check a plan file independently")
     va.add_argument("scenario")
     va.add_argument("plan")
@@ -1017,7 +1036,6 @@ def build_parser() -> argparse.ArgumentParser:
     nb.add_argument("folder", help="where to put them (created if missing)")
     nb.add_argument("--force", action="store_true", help="also overwrite copies you have changed")
     nb.set_defaults(func=cmd_notebooks)
-    return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:

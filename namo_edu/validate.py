@@ -162,9 +162,20 @@ def check_plan_document(data: Any, scenario: Scenario, source: str = "<plan>") -
         raise PlanFileError(source, "planner", f"must be a planner's name, got {data['planner']!r}")
     if not isinstance(data["success"], bool):
         raise PlanFileError(source, "success", "must be true or false")
-    if not isinstance(data["pushes"], list):
+    _check_pushes(data["pushes"], scenario, source)
+    _check_final_obstacles(data["final_obstacles"], source)
+    if "corridor" in data:
+        _check_corridor(data["corridor"], source)
+    _check_stats_and_reading(data, source)
+    _check_robot_path(data.get("robot_path", []), source)
+    return data
+
+
+def _check_pushes(pushes: Any, scenario: Scenario, source: str) -> None:
+    """``pushes``: a list of ``{object, angle, …}`` that name objects of ``scenario``."""
+    if not isinstance(pushes, list):
         raise PlanFileError(source, "pushes", "must be a list")
-    for i, p in enumerate(data["pushes"]):
+    for i, p in enumerate(pushes):
         if not isinstance(p, dict):
             raise PlanFileError(source, f"pushes[{i}]", "must be an object {object, angle, distance, level}")
         if not isinstance(_key(p, "object", source, f"pushes[{i}].object"), str):
@@ -172,7 +183,10 @@ def check_plan_document(data: Any, scenario: Scenario, source: str = "<plan>") -
         if p["object"] not in scenario.names:
             raise PlanFileError(source, f"pushes[{i}].object", f"no object {p['object']!r} in the scenario")
         _num(_key(p, "angle", source, f"pushes[{i}].angle"), source, f"pushes[{i}].angle")
-    finals = data["final_obstacles"]
+
+
+def _check_final_obstacles(finals: Any, source: str) -> None:
+    """``final_obstacles``: a list of ``{name, vertices}``, each name once."""
     if not isinstance(finals, list):
         raise PlanFileError(source, "final_obstacles", "must be a list")
     seen: set[str] = set()
@@ -186,17 +200,23 @@ def check_plan_document(data: Any, scenario: Scenario, source: str = "<plan>") -
         seen.add(o["name"])
         vertices = _key(o, "vertices", source, f"final_obstacles[{i}].vertices")
         _points(vertices, source, f"final_obstacles[{i}].vertices")
-    if "corridor" in data:
-        c = data["corridor"]
-        if not isinstance(c, dict):
-            raise PlanFileError(source, "corridor", "must be an object")
-        center = _key(c, "center", source, "corridor.center")
-        if not isinstance(center, list) or len(center) != 2:
-            raise PlanFileError(source, "corridor.center", "must be [x, y]")
-        for k in range(2):
-            _num(center[k], source, f"corridor.center[{k}]")
-        for key in ("angle", "length", "width"):
-            _num(_key(c, key, source, f"corridor.{key}"), source, f"corridor.{key}")
+
+
+def _check_corridor(c: Any, source: str) -> None:
+    """``corridor``: the straight-line planner's ``{center, angle, length, width}``."""
+    if not isinstance(c, dict):
+        raise PlanFileError(source, "corridor", "must be an object")
+    center = _key(c, "center", source, "corridor.center")
+    if not isinstance(center, list) or len(center) != 2:
+        raise PlanFileError(source, "corridor.center", "must be [x, y]")
+    for k in range(2):
+        _num(center[k], source, f"corridor.center[{k}]")
+    for key in ("angle", "length", "width"):
+        _num(_key(c, key, source, f"corridor.{key}"), source, f"corridor.{key}")
+
+
+def _check_stats_and_reading(data: dict[str, Any], source: str) -> None:
+    """The optional ``stats`` (its ``reason`` a string) and ``reading`` (known switch values)."""
     stats = data.get("stats", {})
     if not isinstance(stats, dict):
         raise PlanFileError(source, "stats", f"must be an object, got {stats!r}")
@@ -209,7 +229,10 @@ def check_plan_document(data: Any, scenario: Scenario, source: str = "<plan>") -
         if key in reading and reading[key] not in allowed:
             raise PlanFileError(source, f"reading.{key}",
                                 f"must be one of {', '.join(allowed)}, got {reading[key]!r}")
-    path = data.get("robot_path", [])
+
+
+def _check_robot_path(path: Any, source: str) -> None:
+    """``robot_path``: a list of ``[x, y, theta]``."""
     if not isinstance(path, list):
         raise PlanFileError(source, "robot_path", "must be a list of [x, y, theta]")
     for i, q in enumerate(path):
@@ -217,7 +240,6 @@ def check_plan_document(data: Any, scenario: Scenario, source: str = "<plan>") -
             raise PlanFileError(source, f"robot_path[{i}]", "must be [x, y, theta]")
         for k in range(3):
             _num(q[k], source, f"robot_path[{i}][{k}]")
-    return data
 
 
 def _rigid_problem(original: Obstacle, final: list[Point]) -> str | None:

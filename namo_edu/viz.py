@@ -239,8 +239,28 @@ def draw_world(
     if ax is None:
         ax = _new_axes(scenario)
     state = scenario.initial_state() if state is None else state
+    seen: set[str] = set()  # legend entries so far: one per kind
+    emphasised = set(highlight)
+    artists = _draw_walls(ax, scenario, seen)
+    artists += _draw_objects(ax, scenario, state, emphasised, seen, alpha=alpha, outline=outline)
+    if labels:
+        named = None if labels is True else set(labels)
+        artists += _draw_labels(ax, scenario, state, named, emphasised, alpha)
+    shown = (scenario.start, scenario.goal) if ends is None else tuple(ends)
+    artists += _draw_ends(ax, scenario, shown)
+    x0, y0, x1, y1 = scenario.room
+    t = _wall_thickness(scenario)
+    ax.set_xlim(x0 - 2 * t, x1 + 2 * t)
+    ax.set_ylim(y0 - 2 * t, y1 + 2 * t)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (cm)")
+    ax.set_ylabel("y (cm)")
+    return artists
+
+
+def _draw_walls(ax: Axes, scenario: Scenario, seen: set[str]) -> list[Artist]:
+    """The walls: hatched bands just outside the room."""
     artists: list[Artist] = []
-    seen: set[str] = set()
     x0, y0, x1, y1 = scenario.room
     t = _wall_thickness(scenario)
     walls = [
@@ -254,8 +274,15 @@ def draw_world(
             ax, wall, facecolor=COLOURS["wall"], edgecolor="black", hatch="////",
             linewidth=0.8, zorder=1, gid="wall", label=_legend_label(seen, "wall"),
         ))
+    return artists
 
-    emphasised = set(highlight)
+
+def _draw_objects(
+    ax: Axes, scenario: Scenario, state: WorldState, emphasised: Collection[str], seen: set[str], *,
+    alpha: float, outline: str | None,
+) -> list[Artist]:
+    """Every object at ``state``: movable ones filled, fixed ones hatched, ``emphasised`` outlined."""
+    artists: list[Artist] = []
     for obstacle, verts in zip(scenario.obstacles, scenario.polygons(state), strict=True):
         if obstacle.movable:
             style: dict[str, Any] = {"facecolor": COLOURS["movable"],
@@ -274,21 +301,32 @@ def draw_world(
             ax, verts, alpha=alpha, zorder=2, gid=f"object:{obstacle.name}",
             label=_legend_label(seen, kind), **style,
         ))
-    if labels:
-        named = None if labels is True else set(labels)
-        for obstacle, verts in zip(scenario.obstacles, scenario.polygons(state), strict=True):
-            if named is not None and obstacle.name not in named:
-                continue
-            cx, cy = polygon_centroid(verts)
-            artists.append(ax.text(
-                cx, cy, obstacle.name, ha="center", va="center", fontsize=8,
-                fontweight="bold" if obstacle.name in emphasised else "normal",
-                alpha=alpha, zorder=7, gid=f"label:{obstacle.name}",
-                bbox={"boxstyle": "round,pad=0.1", "facecolor": "white", "edgecolor": "none",
-                      "alpha": 0.6 * alpha},
-            ))
+    return artists
 
-    shown = (scenario.start, scenario.goal) if ends is None else tuple(ends)
+
+def _draw_labels(
+    ax: Axes, scenario: Scenario, state: WorldState, named: Collection[str] | None,
+    emphasised: Collection[str], alpha: float,
+) -> list[Artist]:
+    """Each object's name at its centroid (only those in ``named``, unless it is None)."""
+    artists: list[Artist] = []
+    for obstacle, verts in zip(scenario.obstacles, scenario.polygons(state), strict=True):
+        if named is not None and obstacle.name not in named:
+            continue
+        cx, cy = polygon_centroid(verts)
+        artists.append(ax.text(
+            cx, cy, obstacle.name, ha="center", va="center", fontsize=8,
+            fontweight="bold" if obstacle.name in emphasised else "normal",
+            alpha=alpha, zorder=7, gid=f"label:{obstacle.name}",
+            bbox={"boxstyle": "round,pad=0.1", "facecolor": "white", "edgecolor": "none",
+                  "alpha": 0.6 * alpha},
+        ))
+    return artists
+
+
+def _draw_ends(ax: Axes, scenario: Scenario, shown: Sequence[Pose]) -> list[Artist]:
+    """The start and goal bodies, dashed, labelled "start" and "goal"."""
+    artists: list[Artist] = []
     for which, pose in zip(("start", "goal"), shown, strict=False):
         artists += draw_robot(
             pose, scenario.robot, ax=ax, edgecolor=COLOURS[which], linestyle="--",
@@ -303,12 +341,6 @@ def draw_world(
             bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "edgecolor": "none",
                   "alpha": 0.8},
         ))
-
-    ax.set_xlim(x0 - 2 * t, x1 + 2 * t)
-    ax.set_ylim(y0 - 2 * t, y1 + 2 * t)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (cm)")
-    ax.set_ylabel("y (cm)")
     return artists
 
 
