@@ -159,13 +159,13 @@ napoleon_use_ivar = True  # "Attributes" as fields: no second target beside auto
 #: The API page, layer by layer (design §3). Modules of the first list must exist; those of
 #: the second are documented once they do.
 API_MODULES = [
-    "namo_edu.model", "namo_edu.geometry", "namo_edu.physics", "namo_edu.scenarios",
-    "namo_edu.placement", "namo_edu.push_search", "namo_edu.rrt", "namo_edu.planners",
-    "namo_edu.trace", "namo_edu.validate", "namo_edu.readings", "namo_edu.experiments",
-    "namo_edu.reports", "namo_edu.viz",
+    "namo_edu.polygon", "namo_edu.model", "namo_edu.files", "namo_edu.geometry", "namo_edu.physics",
+    "namo_edu.scenarios", "namo_edu.placement", "namo_edu.push_search", "namo_edu.rrt", "namo_edu.planners",
+    "namo_edu.trace", "namo_edu.validate", "namo_edu.readings", "namo_edu.trials", "namo_edu.runner",
+    "namo_edu.tables", "namo_edu.experiments", "namo_edu.reports", "namo_edu.viz",
 ]
-OPTIONAL_API_MODULES = ["namo_edu.narration", "namo_edu.pseudocode", "namo_edu.views", "namo_edu.widgets",
-                        "namo_edu.course"]
+OPTIONAL_API_MODULES = ["namo_edu.se2", "namo_edu.narration", "namo_edu.pseudocode", "namo_edu.views",
+                        "namo_edu.widgets", "namo_edu.course"]
 LAST_API_MODULES = ["namo_edu.cli"]
 API_MARKER = "<!-- api-modules -->"
 TUTORIALS_MARKER = "<!-- tutorial-notebooks -->"

@@ -227,8 +227,9 @@ def test_the_key_pages_are_built(built: Path, name: str) -> None:
 
 def test_the_api_page_documents_every_public_module(built: Path) -> None:
     html = page(built, "api.html")
-    for mod in ("", ".model", ".geometry", ".physics", ".scenarios", ".placement", ".push_search", ".rrt",
-                ".planners", ".trace", ".validate", ".experiments", ".viz", ".cli"):
+    for mod in ("", ".polygon", ".model", ".files", ".geometry", ".physics", ".scenarios", ".placement",
+                ".push_search", ".rrt", ".planners", ".trace", ".validate", ".trials", ".runner", ".tables",
+                ".experiments", ".viz", ".cli"):
         assert f'id="module-namo_edu{mod}"' in html, mod
     assert 'id="namo_edu.planners.plan"' in html
     assert 'id="namo_edu.physics.World.simulate_push"' in html

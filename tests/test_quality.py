@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import importlib
 import inspect
 import pkgutil
@@ -151,6 +152,17 @@ def test_public_api_has_numpydoc_docstrings(module_name: str) -> None:
     module = importlib.import_module(module_name)
     problems = [p for q, obj, check in _public_api(module) for p in _docstring_problems(q, obj, check)]
     assert not problems, f"{len(problems)} docstring problems in {module_name}:\n" + "\n".join(problems)
+
+
+def test_the_api_page_lists_every_public_module() -> None:
+    """docs/conf.py names every public top-level module of the package for the API page."""
+    tree = ast.parse((ROOT / "docs" / "conf.py").read_text(encoding="utf-8"))
+    listed: set[str] = set()
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", "").endswith("API_MODULES") for t in node.targets):
+            listed.update(ast.literal_eval(node.value))
+    public = {m for m in _MODULES if m.count(".") == 1 and not m.rsplit(".", 1)[1].startswith("_")}
+    assert not public - listed, f"not on the API page (docs/conf.py API_MODULES): {sorted(public - listed)}"
 
 
 def test_the_docstring_check_sees_every_module() -> None:
