@@ -159,9 +159,11 @@ def test_the_api_page_lists_every_public_module() -> None:
     tree = ast.parse((ROOT / "docs" / "conf.py").read_text(encoding="utf-8"))
     listed: set[str] = set()
     for node in tree.body:
-        if isinstance(node, ast.Assign) and any(getattr(t, "id", "").endswith("API_MODULES") for t in node.targets):
+        names = [getattr(t, "id", "") for t in node.targets] if isinstance(node, ast.Assign) else []
+        if any(n.endswith("API_MODULES") for n in names):
             listed.update(ast.literal_eval(node.value))
-    public = {m for m in _MODULES if m.count(".") == 1 and not m.rsplit(".", 1)[1].startswith("_")}
+    tops = {m for m in _MODULES if m.count(".") == 1}
+    public = {m for m in tops if not m.rsplit(".", 1)[1].startswith("_")}
     assert not public - listed, f"not on the API page (docs/conf.py API_MODULES): {sorted(public - listed)}"
 
 
