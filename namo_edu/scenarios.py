@@ -22,7 +22,8 @@ import numpy as np
 import shapely
 
 from .geometry import CollisionChecker
-from .model import Obstacle, Pose, Room, Scenario, ScenarioError, WorldState, polygons_overlap, rectangle
+from .model import Obstacle, Pose, Room, Scenario, ScenarioError, WorldState
+from .polygon import polygons_overlap, rectangle
 from .se2 import ZONE  # start/goal zones: the first and last 2 cm of x (Sec. III)
 
 #: The clutter levels of the paper's experiments (Sec. V, Table I), as fractions.

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from namo_edu import Obstacle, Pose, Scenario, scenarios, se2
 from namo_edu.geometry import CollisionChecker
-from namo_edu.model import rectangle
+from namo_edu.polygon import rectangle
 from namo_edu.rrt import (
     RRTResult,
     Stretch,
