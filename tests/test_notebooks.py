@@ -45,26 +45,36 @@ WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
 FAST_LINE = 'FAST = os.environ.get("NAMO_EDU_FAST", "0") == "1"'
 
+def _tried(name: str) -> list[str]:
+    """The exercise's two checks: the learner's stub (not implemented) and the worked answer."""
+    return [rf"✗ {name}: not implemented yet",
+            rf"✓ {name}: your function agrees with the reference on \d+ cases"]
+
+
 #: What each executed notebook must show. ``text``: regexes over its stdout and text
 #: outputs; ``mimes``: output types it must display; ``header``: a regex (searched) that the
 #: header of one of its explorers (the widget with class ``namo-header``) must match: the
 #: explorer opens at its first step.
 EXPECT: dict[str, dict[str, Any]] = {
     "01": {"mimes": {"image/png", "image/gif"},
-           "text": [r"push o9 at 90°: cleared after [\d.]+ cm",
+           "text": [*_tried("push_termination"),
+                    r"push o9 at 90°: cleared after [\d.]+ cm",
                     r"push o11 at 180°: blocked after [\d.]+ cm; blocking object: o10\b"]},
     "02": {"mimes": {WIDGET_VIEW}, "header": r"^angle 0° ·.* \d+/\d+$",
-           "text": [r"plan: .*\(Level 1\).* · footprint cleared"]},
+           "text": [*_tried("overlap_map"),
+                    r"plan: .*\(Level 1\).* · footprint cleared"]},
     "03": {"mimes": {WIDGET_VIEW}, "header": r"^IDBFS depth 0 ·.* step 1/\d+$",
            "text": [r"plan: o13 at \d+° \(Level 1\), o11 at \d+° \(Level 1\) · footprint cleared"]},
     # The browser test presses Step ×3 and Back on this explorer and expects "step 3/N".
     "04": {"mimes": {WIDGET_VIEW}, "header": r"^IDBFS depth 0 ·.* step 1/\d+$",
            "text": [r"plan: o14 at 0° \(Level 2\), o13 at 90° \(Level 2\) · footprint cleared"]},
     "05": {"mimes": {WIDGET_VIEW}, "header": r"^IDBFS depth 0 ·.* 1/3$",
-           "text": [r"IDBFS depth 1: +\d+ pushes \(Level 1: \d+\), 0 repeated",
+           "text": [*_tried("subgoal_test"),
+                    r"IDBFS depth 1: +\d+ pushes \(Level 1: \d+\), 0 repeated",
                     r"IDBFS depth 2: +\d+ pushes \(Level 1: \d+, Level 2: \d+\), [1-9]\d* repeated"]},
     "06": {"mimes": {WIDGET_VIEW}, "header": r"\bsample 0 · shrink step 0 · scale 1\.00 ·.* step 1/\d+$",
-           "text": [r"plan: .* · footprint cleared", r"deepest shrink step: [1-9]"]},
+           "text": [*_tried("shrink_ladder"),
+                    r"plan: .* · footprint cleared", r"deepest shrink step: [1-9]"]},
     "07": {"mimes": {WIDGET_VIEW, "image/png", "text/markdown"}, "header": r"^IDBFS depth 0 ·.* step 1/\d+$",
            "text": [r"\| mincol \| yes \|", r"validated: True", r"✓ condition 3: objects stationary"]},
     "08": {"mimes": {"text/markdown", "image/png"},
@@ -136,19 +146,30 @@ def test_title_prose_and_exercise(path: Path) -> None:
     marks = [i for i, c in enumerate(nb.cells) if c.cell_type == "markdown"]
     exercise = nb.cells[marks[-1]]
     assert re.match(r"#+ *Exercise", exercise.source), f"{path.name}: the last prose cell must be an Exercise"
-    answers = nb.cells[marks[-1] + 1:]
+    after = nb.cells[marks[-1] + 1:]
+    # The learner's cells (tag "exercise": a stub to fill in and its check), then the answers.
+    tries = [c for c in after if "exercise" in c.metadata.get("tags", [])]
+    answers = after[len(tries):]
+    assert after[:len(tries)] == tries, f"{path.name}: the learner's cells come first after the Exercise"
     hidden = [c.cell_type == "code" and c.metadata.get("jupyter", {}).get("source_hidden") for c in answers]
-    assert all(hidden), f"{path.name}: after the Exercise come only its answers, hidden by default"
-    assert last is exercise or answers
+    assert answers and all(hidden), f"{path.name}: after the Exercise come its answers, hidden by default"
+    assert last is answers[-1]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
 def test_notebooks_are_thin(path: Path) -> None:
-    """No algorithm code in a notebook: no functions or classes, no physics engine of its own."""
+    """No algorithm code in a notebook: no functions or classes, no physics engine of its own.
+
+    The one exception is the exercise: the learner's stub (a cell tagged ``exercise``) and
+    its worked answer (a hidden cell) define the one rule the learner implements.
+    """
     for i, c in enumerate(_read(path).cells):
         if c.cell_type != "code":
             continue
-        assert not re.search(r"^\s*(def|class|async def) ", c.source, re.M), (
+        tags, jupyter = c.metadata.get("tags", []), c.metadata.get("jupyter", {})
+        learner = "exercise" in tags or jupyter.get("source_hidden")
+        defs = re.findall(r"^\s*(?:def|class|async def) (\w+)", c.source, re.M)
+        assert not defs or (learner and len(defs) == 1 and not c.source.lstrip().startswith("class")), (
             f"{path.name}: cell {i} defines code")
         assert not re.search(r"^\s*(import|from) (pymunk|shapely)\b", c.source, re.M), (
             f"{path.name}: cell {i} uses the geometry or physics engine directly")

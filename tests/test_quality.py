@@ -170,3 +170,82 @@ def test_the_api_page_lists_every_public_module() -> None:
 def test_the_docstring_check_sees_every_module() -> None:
     assert {"namo_edu", "namo_edu.model", "namo_edu.push_search", "namo_edu.cli"} <= set(_MODULES)
     assert not any(m.startswith(_DOCS_SKIP) or m == "namo_edu.__main__" for m in _MODULES)
+
+
+# ---------------------------------------------------------------------------- layers
+
+ARCHITECTURE = ROOT / "docs" / "architecture.md"
+PACKAGE = ROOT / "namo_edu"
+#: The planning layer's modules may reach pymunk only through the world (physics) module,
+#: and never draw.
+PLANNING_FORBIDDEN = ("matplotlib", "ipywidgets", "IPython", "pymunk")
+
+
+def _layer_of() -> dict[str, str]:
+    """``LAYER_OF`` of docs/architecture.md (module → layer), the table its picture draws."""
+    text = ARCHITECTURE.read_text(encoding="utf-8")
+    start = text.index("LAYER_OF = {")
+    tree = ast.parse(text[start:text.index("\n}\n", start) + 2])
+    literal = ast.literal_eval(tree.body[0].value)  # type: ignore[attr-defined]
+    return {mod: layer for mod, (layer, _colour) in literal.items()}
+
+
+def _top(path: Path) -> str:
+    rel = path.relative_to(PACKAGE)
+    return rel.parts[0] if len(rel.parts) > 1 else rel.stem
+
+
+def _imports(path: Path) -> set[str]:
+    """Every module a file imports (top-level names; ``namo_edu.X`` as ``namo_edu.X``),
+    at module level or inside functions."""
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    package = parts[:-1]
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            found.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[: len(package) - node.level + 1]
+                mods = [base + node.module.split(".")] if node.module else \
+                    [base + [a.name] for a in node.names]
+                found.update(".".join(m) for m in mods)
+            elif node.module:
+                found.add(node.module)
+    out = set()
+    for name in found:
+        bits = name.split(".")
+        out.add(".".join(bits[:2]) if bits[0] == "namo_edu" and len(bits) > 1 else bits[0])
+    return out
+
+
+def _module_files() -> list[Path]:
+    return sorted(p for p in PACKAGE.rglob("*.py")
+                  if p.name != "__main__.py" and p != PACKAGE / "__init__.py")
+
+
+def test_every_module_has_a_layer_on_the_architecture_page() -> None:
+    layer_of = _layer_of()
+    missing = sorted({_top(p) for p in _module_files()} - set(layer_of))
+    assert not missing, f"docs/architecture.md LAYER_OF lacks {missing}"
+
+
+def test_no_module_imports_from_a_layer_above_it() -> None:
+    layer_of = _layer_of()
+    rank = {layer: i for i, layer in enumerate(dict.fromkeys(layer_of.values()))}
+    upward = []
+    for path in _module_files():
+        mod = _top(path)
+        for dep in _imports(path):
+            d = dep.split(".")[1] if dep.startswith("namo_edu.") else ""
+            if d in layer_of and d != mod and rank[layer_of[d]] > rank[layer_of[mod]]:
+                upward.append(f"{path.relative_to(ROOT)} ({layer_of[mod]}) imports {d} ({layer_of[d]})")
+    assert not upward, "\n".join(upward)
+
+
+def test_planning_layer_neither_draws_nor_touches_pymunk() -> None:
+    layer_of = _layer_of()
+    bad = [f"{p.relative_to(ROOT)} imports {dep}" for p in _module_files()
+           if layer_of.get(_top(p)) == "planning"
+           for dep in _imports(p) if dep in PLANNING_FORBIDDEN]
+    assert not bad, "\n".join(bad)
