@@ -63,7 +63,7 @@ def test_compare_steps_every_explorer_together(fig3_results: list[PlanResult]) -
     assert [e.cursor for e in live] == [e.n_steps - 1 for e in live]  # each stops at its own last step
     w.first_btn.click()
     assert [e.cursor for e in live] == [0, 0, 0]
-    assert "straight: plan, 2 pushes, 87 pushes simulated" in w.summary_text()
+    assert "straight: plan, 2 pushes, 87 pushes simulated" in w.text()
     assert w.table.value.count("<tr>") == 4
 
 
