@@ -39,7 +39,7 @@ ROOT = Path(__file__).resolve().parent.parent
 #: The tests run against each mutant: the algorithm rules first (they fail fastest), then
 #: the fast planner tests. No notebooks, docs or browser.
 TESTS = ("tests/test_algorithm_rules.py", "tests/test_push_search.py", "tests/test_rrt.py",
-         "tests/test_paper_rules.py")
+         "tests/test_paper_rules.py", "tests/test_search_properties.py")
 #: Slow and not about the rules (a validation sweep over 42 rooms): left out of the runs.
 DESELECT = ("tests/test_push_search.py::test_no_plan_claims_a_success_the_validator_rejects",)
 
@@ -58,13 +58,14 @@ MUTATIONS = (
     Mutation("duplicate prune off", "namo_edu/push_search.py",
              "            expanded.add(key)\n", "            pass  # mutant: expanded.add(key)\n"),
     Mutation("retry to the back of the queue", "namo_edu/push_search.py",
-             "queue.insert(len(retries), _Task(", "queue.insert(len(queue), _Task("),
+             "self._queue(queue, task.retry_above(node, out.state, chain), retries)",
+             "self._queue(queue, task.retry_above(node, out.state, chain))"),
     Mutation("sub-goal test < becomes <=", "namo_edu/push_search.py",
-             "cleared = len(after) < len(before)", "cleared = len(after) <= len(before)"),
+             "return len(after) < len(sg.before)", "return len(after) <= len(sg.before)"),
     Mutation("blocker region = the footprint, not the sweep", "namo_edu/push_search.py",
-             "                    sweep = self.region(geom)\n", "                    sweep = fp\n"),
+             "                sweep = self._sweep(task, k, angle)\n", "                sweep = sg.footprint\n"),
     Mutation("k pushes per object ignored", "namo_edu/push_search.py",
-             "if used.get(task.obj, 0) + in_chain >= k_max:", "if False:"),
+             "if sg.used.get(task.obj, 0) + task.pushes_of_obj() >= sg.k_max:", "if False:"),
     Mutation("RRT-Connect never swaps its trees", "namo_edu/rrt.py",
              "\n        ta, tb = tb, ta\n", "\n        ta, tb = ta, tb\n"),
     Mutation("shrink factor 0.9 becomes 0.8", "namo_edu/rrt.py",
@@ -73,10 +74,10 @@ MUTATIONS = (
              "return range(self.max_level + 1) if self.idbfs",
              "return range(self.max_level, -1, -1) if self.idbfs"),
     Mutation("BFS becomes DFS (the queue's back is expanded)", "namo_edu/push_search.py",
-             "task = queue.popleft()", "task = queue.pop()"),
+             "        return self._tasks.popleft()\n", "        return self._tasks.pop()\n"),
     Mutation("Level 2 pushes from the state after the failed push", "namo_edu/push_search.py",
-             "queue.append(_Task(node.id, blocker, sweep, task.start,",
-             "queue.append(_Task(node.id, blocker, sweep, out.state,"),
+             "self._queue(queue, _Task(node, out.blocking, sweep, task.start,",
+             "self._queue(queue, _Task(node, out.blocking, sweep, out.state,"),
     Mutation("shrink ladder tried smallest first", "namo_edu/rrt.py",
              "for s in scales if scales is not None else shrink_scales():",
              "for s in (scales if scales is not None else shrink_scales())[::-1]:"),

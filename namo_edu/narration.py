@@ -35,8 +35,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from .events import Event, TaskQueued
 from .model import Scenario, WorldState
-from .trace import SearchTrace, TraceEvent, TraceNode
+from .trace import SearchTrace, TraceNode
 
 if TYPE_CHECKING:
     from .planners import PlanResult
@@ -284,14 +285,11 @@ def task_state(trace: SearchTrace, node: TraceNode) -> int:
     Returns
     -------
     int
-        An index into ``trace.states``.
+        An index into ``trace.states``: the ``state`` of the first task queued under the
+        node (:class:`~namo_edu.events.TaskQueued`), or the state after it if none was.
     """
-    kids = trace.children(node.id)
-    if kids:
-        return kids[0].before
-    if node.status == "root" or node.result == "subgoal":
-        return node.after
-    return node.before
+    return next((ev.state for ev in trace.events if isinstance(ev, TaskQueued) and ev.node == node.id),
+                node.after)
 
 
 @dataclass(frozen=True, slots=True)
@@ -463,8 +461,7 @@ def _rule1_words(trace: SearchTrace, obj: str | None) -> str:
 
 
 def _queued_under(trace: SearchTrace, node_id: int) -> bool:
-    return any(e.kind == "queued" and e.node == node_id and e.data.get("position") is None
-               for e in trace.events)
+    return any(isinstance(e, TaskQueued) and e.node == node_id and e.position is None for e in trace.events)
 
 
 def narrate(trace: SearchTrace, step: int) -> str:
@@ -482,7 +479,7 @@ def narrate(trace: SearchTrace, step: int) -> str:
     str
         The narration (also the step's alt text).
     """
-    ev: TraceEvent = trace.events[step]
+    ev: Event = trace.events[step]
     d = ev.data
     kind = ev.kind
     if kind == "depth":

@@ -23,15 +23,16 @@ import dataclasses
 import math
 import os
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 import shapely
 from numpy.typing import NDArray
 from shapely.geometry.base import BaseGeometry
 
+from .events import DepthRaised, FootprintSampled, PlanFinished, Pruned, ShrinkStep
 from .geometry import CollisionChecker, overlapping, path_ends, straight_path, swept_body
 from .model import (
     PLAN_FORMAT,
@@ -45,7 +46,7 @@ from .model import (
     write_json_atomic,
 )
 from .placement import overlap_maps, sample_placements
-from .push_search import Budget, BudgetExhausted, PlannedPush, PushSearch, SearchSettings
+from .push_search import Budget, BudgetExhausted, PlannedPush, PushSearch, SearchSettings, SimulateFn
 from .rrt import (
     CollisionFn,
     EdgeFn,
@@ -149,7 +150,7 @@ class PlanResult:
 def plan(
     scenario: Scenario, planner: str = "straight", seed: int = 0,
     settings: SearchSettings | None = None, *, physics: PhysicsSettings | None = None,
-    **options: Any,
+    simulate_fn: SimulateFn | None = None, collision_fn: CollisionFn | None = None, **options: Any,
 ) -> PlanResult:
     """Plan with one of :data:`PLANNERS` (same seed, same plan and trace).
 
@@ -167,6 +168,13 @@ def plan(
     physics
         Simulation settings of the pushes (e.g. the ``contact`` reading, design §1.1);
         :class:`~namo_edu.physics.PhysicsSettings` defaults if None.
+    simulate_fn
+        ``simulate_fn(state, push, region) -> PushOutcome`` for the push planners; None:
+        ``World(scenario, physics).simulate_push``. The planners know nothing else of the world.
+    collision_fn
+        ``collision_fn(q) -> bool`` of the full-size body in the initial state, for the
+        ``rrt`` baseline; None: the scenario's collision checker (with its fast edge checks).
+        The minimal collision planner shrinks the body, so it builds its own checks per scale.
     **options
         Fields of :class:`~namo_edu.push_search.SearchSettings` that replace those of
         ``settings``, e.g. ``max_level=1``.
@@ -198,14 +206,13 @@ def plan(
             raise PlanError("plan", unknown[0], "is not a search setting (see SearchSettings)")
         settings = SearchSettings(**{**_settings_dict(settings), **options})
     settings.check()
-    fn: Callable[[Scenario, int, SearchSettings, PhysicsSettings | None], PlanResult] | None = {
-        "straight": plan_straight,
-        "rrt": plan_rrt,
-        "mincol": plan_mincol,
-    }.get(planner)
-    if fn is None:
+    if planner not in PLANNERS:
         raise PlanError("plan", "planner", f"unknown planner {planner!r} (known: {', '.join(PLANNERS)})")
-    result = fn(scenario, seed, settings, physics)
+    if planner == "rrt":
+        result = plan_rrt(scenario, seed, settings, physics, collision_fn=collision_fn)
+    else:
+        push_planner = plan_straight if planner == "straight" else plan_mincol
+        result = push_planner(scenario, seed, settings, physics, simulate_fn=simulate_fn)
     result.reading = reading_of(settings, physics)
     result.trace.reading = dict(result.reading)
     return result
@@ -241,24 +248,144 @@ def _settings_dict(s: SearchSettings) -> dict[str, Any]:
 
 def _push_planning(
     scenario: Scenario, planner: str, seed: int, settings: SearchSettings, physics: PhysicsSettings | None,
+    simulate_fn: SimulateFn | None = None,
 ) -> tuple[np.random.Generator, SearchTrace, Budget, PushSearch, WorldState]:
-    """What a push planner's run needs: its rng, trace, budget, search (on a live world)."""
-    from .physics import World
+    """What a push planner's run needs: its rng, trace, budget, search (on a live world by default)."""
+    if simulate_fn is None:
+        from .physics import World
 
+        simulate_fn = World(scenario, physics).simulate_push
     trace = SearchTrace(scenario.name, planner, scene=scenario)
     budget = Budget(settings.time_limit, settings.max_pushes)
-    search = PushSearch(scenario, World(scenario, physics).simulate_push, settings, trace, budget)
+    search = PushSearch(scenario, simulate_fn, settings, trace, budget)
     start = scenario.initial_state()
     trace.state_id(start)
     return np.random.default_rng(seed), trace, budget, search, start
 
 
+@dataclass(frozen=True)
+class FootprintSample:
+    """One footprint sample of IDBFS: a straight path placement, or a candidate robot path.
+
+    Parameters
+    ----------
+    event
+        Its :class:`~namo_edu.events.FootprintSampled` event (index, depth, the objects on it).
+    footprint
+        The region to clear.
+    order
+        The sub-goal order: object → its rank along the path.
+    """
+
+    event: FootprintSampled
+    footprint: BaseGeometry
+    order: Callable[[str], float]
+
+
+@dataclass(frozen=True)
+class IDBFSResult:
+    """What :func:`idbfs` found: the sample that gave a plan (or None), its pushes and state.
+
+    Parameters
+    ----------
+    sample
+        The footprint sample of the plan; None when there is none.
+    pushes
+        The plan's pushes.
+    state
+        The state after them (the start state without a plan).
+    depth
+        The last IDBFS depth searched.
+    stopped
+        Why the budget ended the search (:class:`BudgetExhausted`'s message), or None.
+    """
+
+    sample: FootprintSample | None
+    pushes: tuple[PlannedPush, ...]
+    state: WorldState
+    depth: int
+    stopped: str | None = None
+
+
+def idbfs(
+    search: PushSearch, start: WorldState, footprints: Callable[[int], Iterable[FootprintSample]],
+    settings: SearchSettings, accept: Callable[[FootprintSample, WorldState], bool] | None = None,
+) -> IDBFSResult:
+    """Iterative-deepening BFS push planning over footprint samples (Sec. IV-C, Algorithm 3).
+
+    For IDBFS depth d = 0 … L_max: for each footprint sample of ``footprints(d)``, clear it
+    sub-goal by sub-goal with Level 1 … Level d (:meth:`PushSearch.clear_footprint`); the
+    first sample cleared (and accepted) gives the plan, so plans with fewer levels win.
+
+    Parameters
+    ----------
+    search
+        The push search of the run (its trace records every step).
+    start
+        The start state.
+    footprints
+        The footprint samples of a depth (a straight path's placements, or candidate paths).
+    settings
+        The depths searched (:meth:`SearchSettings.depths`).
+    accept
+        A last check of a cleared sample in its final state (the minimal collision planner
+        re-checks the full-size robot); records why it refuses one.
+
+    Returns
+    -------
+    IDBFSResult
+    """
+    trace, depth = search.trace, 0
+    try:
+        for depth in settings.depths():  # Sec. IV-C: deepen from 0 to L_max
+            trace.record(DepthRaised(depth))
+            for sample in footprints(depth):
+                ev = sample.event
+                trace.record(ev)
+                if ev.objects and depth == 0:  # IDBFS depth 0 pushes nothing
+                    continue
+                fixed = [o for o in ev.objects if not search.scenario.obstacle(o).movable]
+                if fixed:
+                    trace.record(Pruned(placement=ev.index, reason=f"the path overlaps {', '.join(fixed)}, "
+                                        "which cannot be pushed"))
+                    continue
+                state, pushes = start, cast("tuple[PlannedPush, ...]", ())
+                if ev.objects:
+                    res = search.clear_footprint(start, sample.footprint, depth, ev.index, order=sample.order)
+                    if not res.success:
+                        continue
+                    state, pushes = res.state, res.pushes
+                if accept is None or accept(sample, state):
+                    return IDBFSResult(sample, pushes, state, depth)
+    except BudgetExhausted as exc:
+        return IDBFSResult(None, (), start, depth, str(exc))
+    return IDBFSResult(None, (), start, depth)
+
+
+def _run_stats(trace: SearchTrace, budget: Budget, found: IDBFSResult, reason: str,
+               shrink_steps: int = 0) -> dict[str, Any]:
+    return {
+        "time_s": budget.elapsed(), "pushes_simulated": budget.pushes, "nodes": len(trace.nodes),
+        "shrink_steps": shrink_steps, "physics_time_s": budget.physics_time, "idbfs_depth": found.depth,
+        "reason": reason,
+    }
+
+
+def _ending(found: IDBFSResult, settings: SearchSettings, per_depth: str, free: str) -> str:
+    """The reason a push planner gives: the budget, no plan, or what kind of plan."""
+    if found.sample is not None:
+        return "footprint cleared" if found.pushes else free
+    return found.stopped or (f"no plan up to IDBFS depth {settings.max_level} with {settings.samples} "
+                             f"{per_depth} per depth")
+
+
 def plan_straight(
     scenario: Scenario, seed: int, settings: SearchSettings, physics: PhysicsSettings | None = None,
+    *, simulate_fn: SimulateFn | None = None,
 ) -> PlanResult:
     """The straight-line push planner (Sec. IV-A, IV-C).
 
-    An outer loop over the IDBFS depth 0 … L_max; at each depth, ``settings.samples``
+    IDBFS (:func:`idbfs`) over the depth 0 … L_max; at each depth, ``settings.samples``
     fresh placements of the straight path drawn by the heuristic; for each, push planning
     with that depth limit clears its objects sub-goal by sub-goal. The first plan found
     is returned, so plans with fewer levels win among the sampled placements.
@@ -274,6 +401,10 @@ def plan_straight(
         Seeds the placements.
     settings
         Search settings (checked by :func:`plan`).
+    physics
+        Simulation settings of the default ``simulate_fn``.
+    simulate_fn
+        ``simulate_fn(state, push, region) -> PushOutcome``; the physics world's if None.
 
     Returns
     -------
@@ -283,72 +414,39 @@ def plan_straight(
     given = scenario
     if settings.corridor == "body":  # reading ``corridor`` (design §1.1): as wide as the robot
         scenario = dataclasses.replace(scenario, path=PathSpec(scenario.path.length, scenario.robot.width))
-    rng, trace, budget, search, start = _push_planning(scenario, "straight", seed, settings, physics)
+    rng, trace, budget, search, start = _push_planning(scenario, "straight", seed, settings, physics,
+                                                       simulate_fn)
     maps = overlap_maps(scenario, start)
     path = scenario.path
-    reason = f"no plan up to IDBFS depth {settings.max_level} with {settings.samples} samples per depth"
-    result_state, corridor, success = start, None, False
-    pushes: tuple[PlannedPush, ...] = ()
-    rounds = 0
-    try:
-        if not maps.valid.any():
-            reason = "the straight path cannot join the start and goal zones in this room"
-            raise _Stop
-        for depth in settings.depths():
-            rounds = depth
-            trace.emit("depth", depth=depth)
-            placements = sample_placements(scenario, start, settings.samples, rng, maps=maps)
-            for i, pl in enumerate(placements):
-                trace.emit("placement", index=i, depth=depth, center=list(pl.center),
-                           angle=pl.angle, objects=list(pl.objects), overlap=pl.overlap)
-                if not pl.objects:
-                    corridor = Corridor(pl.center, pl.angle, path.length, path.width)
-                    success = True
-                    break
-                if depth == 0:
-                    continue
-                fixed = [o for o in pl.objects if not scenario.obstacle(o).movable]
-                if fixed:
-                    trace.emit("pruned", placement=i, reason=f"the path overlaps {', '.join(fixed)}, "
-                               "which cannot be pushed")
-                    continue
-                fp = straight_path(pl.center, pl.angle, path)
-                ux, uy = math.cos(pl.angle), math.sin(pl.angle)
-                cx, cy = pl.center
 
-                def along(name: str, ux: float = ux, uy: float = uy, cx: float = cx,
-                          cy: float = cy) -> float:
-                    p = start.poses[scenario.index(name)]
-                    return (p.x - cx) * ux + (p.y - cy) * uy
+    def footprints(depth: int) -> Iterator[FootprintSample]:
+        for i, pl in enumerate(sample_placements(scenario, start, settings.samples, rng, maps=maps)):
+            ux, uy, (cx, cy) = math.cos(pl.angle), math.sin(pl.angle), pl.center
 
-                res = search.clear_footprint(start, fp, depth, i, order=along)
-                if res.success:
-                    corridor = Corridor(pl.center, pl.angle, path.length, path.width)
-                    success, pushes, result_state = True, res.pushes, res.state
-                    break
-            if success:
-                break
-    except BudgetExhausted as exc:
-        reason = str(exc)
-    except _Stop:
-        pass
-    if success:
-        reason = "footprint cleared" if pushes else "the straight path is free: no push needed"
-    trace.emit("plan", success=success, reason=reason, pushes=len(pushes))
-    robot_path: tuple[Pose, ...] = ()
-    if corridor is not None:
+            def along(name: str, ux: float = ux, uy: float = uy, cx: float = cx,
+                      cy: float = cy) -> float:
+                p = start.poses[scenario.index(name)]
+                return (p.x - cx) * ux + (p.y - cy) * uy
+
+            sampled = FootprintSampled(i, depth, center=(pl.center[0], pl.center[1]), angle=pl.angle,
+                                       objects=tuple(pl.objects), overlap=pl.overlap)
+            yield FootprintSample(sampled, straight_path(pl.center, pl.angle, path), along)
+
+    if maps.valid.any():
+        found = idbfs(search, start, footprints, settings)
+        reason = _ending(found, settings, "samples", "the straight path is free: no push needed")
+    else:
+        found = IDBFSResult(None, (), start, 0)
+        reason = "the straight path cannot join the start and goal zones in this room"
+    trace.record(PlanFinished(found.sample is not None, reason, len(found.pushes)))
+    corridor, robot_path = None, cast("tuple[Pose, ...]", ())
+    if found.sample is not None:
+        ev = found.sample.event
+        assert ev.center is not None and ev.angle is not None
+        corridor = Corridor(ev.center, ev.angle, path.length, path.width)
         robot_path = path_ends(corridor.center, corridor.angle, path)
-    stats = {
-        "time_s": budget.elapsed(), "pushes_simulated": budget.pushes, "nodes": len(trace.nodes),
-        "shrink_steps": 0, "physics_time_s": budget.physics_time, "idbfs_depth": rounds,
-        "reason": reason,
-    }
-    return PlanResult(given, "straight", seed, success, reason, tuple(pushes), result_state,
-                      corridor, robot_path, stats, trace)
-
-
-class _Stop(Exception):
-    pass
+    return PlanResult(given, "straight", seed, found.sample is not None, reason, found.pushes, found.state,
+                      corridor, robot_path, _run_stats(trace, budget, found, reason), trace)
 
 
 # ---------------------------------------------------------------------------- RRT planners
@@ -386,8 +484,7 @@ def _record_attempts(trace: SearchTrace, sample: int, depth: int, attempts: list
             "meet": list(res.meet) if res.meet else None,
             "path": [p.as_list() for p in res.path],
         })
-        trace.emit("shrink", sample=sample, scale=a.scale, area=a.area_ratio, success=res.success,
-                   reason=res.reason, attempt=len(trace.rrt) - 1)
+        trace.record(ShrinkStep(sample, a.scale, a.area_ratio, res.success, res.reason, len(trace.rrt) - 1))
 
 
 def _tree_dict(tree: Tree, limit: int = 4000) -> dict[str, Any]:
@@ -397,6 +494,7 @@ def _tree_dict(tree: Tree, limit: int = 4000) -> dict[str, Any]:
 
 def plan_rrt(
     scenario: Scenario, seed: int, settings: SearchSettings, physics: PhysicsSettings | None = None,
+    *, collision_fn: CollisionFn | None = None,
 ) -> PlanResult:
     """The collision-free baseline: RRT-Connect with the full-size body, no pushes (Sec. V).
 
@@ -411,6 +509,12 @@ def plan_rrt(
         Seeds RRT-Connect.
     settings
         Search settings: ``time_limit`` and the ``rrt_*`` fields are used.
+    physics
+        Unused (the baseline pushes nothing); taken as the push planners take it.
+    collision_fn
+        ``collision_fn(poses) -> collides`` of the full-size body (an (n, 3) array in, n
+        booleans out); None: the scenario's collision checker in the initial state, with
+        its fast edge checks.
 
     Returns
     -------
@@ -422,26 +526,30 @@ def plan_rrt(
     start = scenario.initial_state()
     trace.state_id(start)
     t0 = time.perf_counter()
-    col_for, edge_for = _collision_fns_for(scenario, start)
-    col = col_for(1.0)
+    edge_fn: EdgeFn | None = None
+    if collision_fn is None:
+        col_for, edge_for = _collision_fns_for(scenario, start)
+        collision_fn, edge_fn = col_for(1.0), edge_for(1.0)
+        checker, r = CollisionChecker(scenario, start), scenario.robot
+        dense_fn: CollisionFn = lambda q: checker.collides(q, r.length, r.width)  # noqa: E731
+    else:
+        dense_fn = collision_fn
     # The baseline gets the whole time limit: narrow passages (the 18 % room's bands are
     # 0.02 cm wider than the body's diagonal) take tens of thousands of iterations.
     iterations = max(settings.rrt_iterations, 1_000_000)
-    checker = CollisionChecker(scenario, start)
-    r = scenario.robot
 
     def dense_free(poses: NDArray[np.float64]) -> bool:
         """The path checked as densely as the validator checks it (0.05 cm, 2°)."""
         path = densify(tuple(Pose(*map(float, q)) for q in poses), 0.05, math.radians(2.0))
-        return not checker.collides(np.array([p.as_list() for p in path]), r.length, r.width).any()
+        return not dense_fn(np.array([p.as_list() for p in path])).any()
 
     q0, q1 = endpoints(scenario, start, settings, rng)
-    res = plan_path(q0, q1, collision_fn=col, rng=rng,
+    res = plan_path(q0, q1, collision_fn=collision_fn, rng=rng,
                     max_iterations=iterations, time_limit=settings.time_limit,
-                    path_fn=dense_free, edge_fn=edge_for(1.0), **_rrt_kwargs(scenario, settings))
+                    path_fn=dense_free, edge_fn=edge_fn, **_rrt_kwargs(scenario, settings))
     _record_attempts(trace, 0, 0, [ShrinkAttempt(1.0, 1.0, res)])
     reason = res.reason if not res.success else "collision-free path found"
-    trace.emit("plan", success=res.success, reason=reason, pushes=0)
+    trace.record(PlanFinished(res.success, reason, 0))
     stats = {"time_s": time.perf_counter() - t0, "pushes_simulated": 0,
              "nodes": res.start_tree.n + res.goal_tree.n, "shrink_steps": 0,
              "iterations": res.iterations, "collision_checks": res.collision_checks, "reason": reason}
@@ -483,14 +591,15 @@ def densify(path: tuple[Pose, ...], step: float, angle_step: float) -> list[Pose
 
 def plan_mincol(
     scenario: Scenario, seed: int, settings: SearchSettings, physics: PhysicsSettings | None = None,
+    *, simulate_fn: SimulateFn | None = None,
 ) -> PlanResult:
     """The minimal collision push planner (Sec. IV-A, IV-C).
 
-    IDBFS over depth 0 … L_max; at each depth, ``settings.samples`` candidate paths, each
-    from a run of the shrinking RRT-Connect. The full-size body swept along a candidate's
-    discrete poses is the footprint; push planning clears it, sub-goals in order along the
-    path; the full-size robot path is then re-checked against the final state. The first
-    plan found is returned.
+    IDBFS (:func:`idbfs`) over depth 0 … L_max; at each depth, ``settings.samples``
+    candidate paths, each from a run of the shrinking RRT-Connect. The full-size body swept
+    along a candidate's discrete poses is the footprint; push planning clears it, sub-goals
+    in order along the path; the full-size robot path is then re-checked against the final
+    state. The first plan found is returned.
 
     Candidates of one depth are tried in order of how many objects their footprint
     overlaps, then of the overlap area (the minimal collision path first). Objects under
@@ -505,6 +614,10 @@ def plan_mincol(
         Seeds the RRT-Connect runs.
     settings
         Search settings; ``shrink=False`` runs full-size RRT-Connect only.
+    physics
+        Simulation settings of the default ``simulate_fn``.
+    simulate_fn
+        ``simulate_fn(state, push, region) -> PushOutcome``; the physics world's if None.
 
     Returns
     -------
@@ -512,69 +625,74 @@ def plan_mincol(
         With the ``robot_path`` the shrunk body found and the pushes that clear its
         full-size footprint on success; ``stats["shrink_steps"]`` counts the shrink steps.
     """
-    rng, trace, budget, search, start = _push_planning(scenario, "mincol", seed, settings, physics)
-    reason = f"no plan up to IDBFS depth {settings.max_level} with {settings.samples} paths per depth"
-    success, final, chosen = False, start, None
-    pushes: tuple[PlannedPush, ...] = ()
-    shrink_steps, rounds = 0, 0
-    candidates: list[_Candidate] | None = None
-    try:
-        for depth in settings.depths():
-            rounds = depth
-            trace.emit("depth", depth=depth)
-            # The candidate paths are drawn once, at the first depth, and searched again
-            # deeper at each later one: the start state is the same, so the same paths (and
-            # the push outcomes the search cached for their footprints) stay valid.
-            if candidates is None:
-                candidates, shrink_steps = _mincol_candidates(scenario, start, settings, rng, search, trace,
-                                                              budget, depth)
-            for c in candidates:
-                trace.emit("placement", index=c.index, depth=depth, scale=c.shrink.scale,
-                           objects=list(c.objects), overlap=c.area, path=[p.as_list() for p in c.shrink.path],
-                           start=c.start.as_list(), goal=c.goal.as_list())
-                if depth == 0 and c.objects:
-                    continue
-                fixed = [o for o in c.objects if not scenario.obstacle(o).movable]
-                if fixed:
-                    trace.emit("pruned", placement=c.index, reason=f"the path overlaps {', '.join(fixed)}, "
-                               "which cannot be pushed")
-                    continue
-                state: WorldState = start
-                plan_pushes: tuple[PlannedPush, ...] = ()
-                if c.objects:
-                    res = search.clear_footprint(start, c.footprint, depth, c.index,
-                                                 order=order_along(scenario, start, c.poses))
-                    if not res.success:
-                        continue
-                    state, plan_pushes = res.state, res.pushes
-                # The full-size robot drives the path: re-check it against the final state,
-                # at the poses its footprint was made of.
-                check = c.poses if settings.footprint == "waypoints" else densify(
-                    c.shrink.path, 0.05, math.radians(2.0))
-                hits = CollisionChecker(scenario, state).collides(
-                    np.array([p.as_list() for p in check]), scenario.robot.length, scenario.robot.width)
-                if hits.any():
-                    trace.emit("pruned", placement=c.index,
-                               reason="the full-size robot still collides on the path")
-                    continue
-                success, pushes, final, chosen = True, plan_pushes, state, c
-                break
-            if success:
-                break
-    except BudgetExhausted as exc:
-        reason = str(exc)
-    if success:
-        reason = "footprint cleared" if pushes else "the shrunk path's footprint is free: no push needed"
-    trace.emit("plan", success=success, reason=reason, pushes=len(pushes))
-    stats = {
-        "time_s": budget.elapsed(), "pushes_simulated": budget.pushes, "nodes": len(trace.nodes),
-        "shrink_steps": shrink_steps, "physics_time_s": budget.physics_time, "idbfs_depth": rounds,
-        "reason": reason,
-    }
+    rng, trace, budget, search, start = _push_planning(scenario, "mincol", seed, settings, physics,
+                                                       simulate_fn)
+    drawn: list[tuple[list[_Candidate], int]] = []
+
+    def footprints(depth: int) -> Iterator[FootprintSample]:
+        # The candidate paths are drawn once, at the first depth, and searched again deeper
+        # at each later one: the start state is the same, so the same paths (and the push
+        # outcomes the search cached for their footprints) stay valid.
+        if not drawn:
+            drawn.append(_mincol_candidates(scenario, start, settings, rng, search, trace, budget, depth))
+        for c in drawn[0][0]:
+            sampled = FootprintSampled(
+                c.index, depth, scale=c.shrink.scale, objects=tuple(c.objects), overlap=c.area,
+                path=tuple(tuple(p.as_list()) for p in c.shrink.path), start=tuple(c.start.as_list()),
+                goal=tuple(c.goal.as_list()))
+            yield FootprintSample(sampled, c.footprint, _lazy_order(scenario, start, c.poses))
+
+    accept = _full_size_fits(scenario, settings, drawn, trace)
+    found = idbfs(search, start, footprints, settings, accept)
+    reason = _ending(found, settings, "paths", "the shrunk path's footprint is free: no push needed")
+    trace.record(PlanFinished(found.sample is not None, reason, len(found.pushes)))
+    chosen = _chosen(drawn, found)
+    stats = _run_stats(trace, budget, found, reason, drawn[0][1] if drawn else 0)
     if chosen is not None:
         stats["footprint_area"] = chosen.footprint.area
-    return PlanResult(scenario, "mincol", seed, success, reason, tuple(pushes), final, None,
-                      chosen.shrink.path if chosen else (), stats, trace)
+    return PlanResult(scenario, "mincol", seed, found.sample is not None, reason, found.pushes, found.state,
+                      None, chosen.shrink.path if chosen else (), stats, trace)
+
+
+def _chosen(drawn: list[tuple[list[_Candidate], int]], found: IDBFSResult) -> _Candidate | None:
+    """The candidate path of the plan, if there is one."""
+    if found.sample is None or not drawn:
+        return None
+    return next(c for c in drawn[0][0] if c.index == found.sample.event.index)
+
+
+def _full_size_fits(
+    scenario: Scenario, settings: SearchSettings, drawn: list[tuple[list[_Candidate], int]],
+    trace: SearchTrace,
+) -> Callable[[FootprintSample, WorldState], bool]:
+    """The minimal collision planner's last check: the full-size robot drives the path."""
+
+    def accept(sample: FootprintSample, state: WorldState) -> bool:
+        c = next(c for c in drawn[0][0] if c.index == sample.event.index)
+        # The full-size robot drives the path: re-check it against the final state, at the
+        # poses its footprint was made of.
+        dense = settings.footprint != "waypoints"
+        check = densify(c.shrink.path, 0.05, math.radians(2.0)) if dense else c.poses
+        hits = CollisionChecker(scenario, state).collides(
+            np.array([p.as_list() for p in check]), scenario.robot.length, scenario.robot.width)
+        if hits.any():
+            trace.record(Pruned(placement=c.index, reason="the full-size robot still collides on the path"))
+            return False
+        return True
+
+    return accept
+
+
+def _lazy_order(scenario: Scenario, state: WorldState, poses: list[Pose]) -> Callable[[str], float]:
+    """:func:`order_along`, built the first time a sub-goal is ranked."""
+    key: list[Callable[[str], float]] = []
+
+    def order(name: str) -> float:
+        if not key:
+            key.append(order_along(scenario, state, poses))
+        return key[0](name)
+
+    return order
 
 
 @dataclass

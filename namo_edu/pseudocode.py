@@ -39,7 +39,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from .trace import TraceEvent
+from .events import Event
 
 
 @dataclass(frozen=True)
@@ -240,7 +240,7 @@ EVENT_LINES: dict[str, dict[str, Rule]] = {
 }
 
 
-def line_of(event: TraceEvent, listing: str) -> int | None:
+def line_of(event: Event, listing: str) -> int | None:
     """The line of ``listing`` that ``event`` executes, from :data:`EVENT_LINES`.
 
     Parameters
@@ -257,11 +257,10 @@ def line_of(event: TraceEvent, listing: str) -> int | None:
 
     Examples
     --------
-    >>> line_of(TraceEvent("pruned", {"placement": 3, "reason": "the path overlaps shelf1, "
-    ...                               "which cannot be pushed"}), "idbfs")
+    >>> from namo_edu.events import Pruned, TaskQueued
+    >>> line_of(Pruned(placement=3, reason="the path overlaps shelf1, which cannot be pushed"), "idbfs")
     6
-    >>> line_of(TraceEvent("queued", {"node": 5, "object": "o13", "level": 2, "position": 0}),
-    ...         "push_search")
+    >>> line_of(TaskQueued(node=5, object="o13", level=2, position=0), "push_search")
     11
     """
     rule = EVENT_LINES.get(event.kind, {}).get(listing)
@@ -273,7 +272,7 @@ def line_of(event: TraceEvent, listing: str) -> int | None:
     return line
 
 
-def event_lines(event: TraceEvent) -> dict[str, int]:
+def event_lines(event: Event) -> dict[str, int]:
     """Every listing's line that ``event`` executes (only the listings it has one in).
 
     Parameters
@@ -294,7 +293,7 @@ def event_lines(event: TraceEvent) -> dict[str, int]:
     return out
 
 
-def lines_in(listings: Sequence[Listing], event: TraceEvent) -> tuple[int | None, ...]:
+def lines_in(listings: Sequence[Listing], event: Event) -> tuple[int | None, ...]:
     """The line ``event`` executes in each of ``listings`` (outermost first), None where it has none.
 
     Parameters

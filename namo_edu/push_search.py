@@ -27,15 +27,31 @@ of pymunk. Everything it does is recorded in a :class:`~namo_edu.trace.SearchTra
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections import deque
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any, TypeGuard
 
 import shapely
 from shapely.geometry.base import BaseGeometry
 
+from .events import (
+    BlockerFound,
+    LevelEntered,
+    NodeExpanded,
+    Pruned,
+    PushSimulated,
+    Queue,
+    QueuedTask,
+    SubgoalFailed,
+    SubgoalSolved,
+    SubgoalStarted,
+    TaskQueued,
+    TypedEvent,
+)
 from .geometry import push_sweep
 from .model import AREA_EPS, NamoError, Point, Push, PushOutcome, Room, Scenario, WorldState
 from .trace import SearchTrace, TraceNode
@@ -321,6 +337,136 @@ class _Task:
     level: int
     chain: tuple[PlannedPush, ...]
 
+    def retry_above(self, parent: int, start: WorldState, chain: tuple[PlannedPush, ...]) -> _Task:
+        """Means-end: the object above in the chain, retried from ``start`` (Sec. IV-B)."""
+        up_obj, up_region = self.stack[-1]
+        return _Task(parent, up_obj, up_region, start, self.stack[:-1], self.level, chain)
+
+    def pushes_of_obj(self) -> int:
+        """How many pushes of this task's object its chain already holds."""
+        return sum(1 for p in self.chain if p.object == self.obj)
+
+
+class _Queue:
+    """The BFS queue of one sub-goal; :meth:`view` is what the events carry (Sec. IV-C)."""
+
+    def __init__(self) -> None:
+        self._tasks: deque[_Task] = deque()
+        self._view: Queue | None = ()
+
+    def __bool__(self) -> bool:
+        return bool(self._tasks)
+
+    def popleft(self) -> _Task:
+        self._view = None
+        return self._tasks.popleft()
+
+    def append(self, task: _Task) -> None:
+        self._view = None
+        self._tasks.append(task)
+
+    def insert(self, position: int, task: _Task) -> None:
+        self._view = None
+        self._tasks.insert(position, task)
+
+    def view(self) -> Queue:
+        """The waiting tasks, front first, as (node, object, level)."""
+        if self._view is None:
+            self._view = tuple(QueuedTask(t.parent, t.obj, t.level) for t in self._tasks)
+        return self._view
+
+
+@dataclass(frozen=True, slots=True)
+class _Subgoal:
+    """One sub-goal's search: the object, its footprint, the depth limit and the counts."""
+
+    target: str
+    footprint: int
+    depth_limit: int
+    placement: int
+    before: tuple[str, ...]  # the objects on the footprint before it: the sub-goal test's count
+    used: Mapping[str, int]  # pushes per object made by earlier sub-goals
+    k_max: int
+
+
+class _SearchCache:
+    """What the search remembers across footprints and depths (one planner run).
+
+    Regions (footprints and Level k + 1 sweeps) are interned by shape, one trace entry
+    each; overlaps are cached per (state, region); a push simulated once from a state
+    towards a region is replayed from the push cache; a sweep is made once per (region,
+    object, direction, state).
+    """
+
+    def __init__(self, scenario: Scenario, trace: SearchTrace) -> None:
+        self.scenario = scenario
+        self.trace = trace
+        self.regions: list[BaseGeometry] = []
+        self._region_keys: dict[bytes, int] = {}
+        self._overlaps: dict[tuple[WorldState, int], tuple[str, ...]] = {}
+        self._pushes: dict[tuple[WorldState, str, int, int], PushOutcome] = {}
+        self._sweeps: dict[tuple[int, str, int, int], int] = {}
+        self._index = {o.name: i for i, o in enumerate(scenario.obstacles)}
+
+    def region(self, geom: BaseGeometry) -> int:
+        """The id of a region (the same for an equal shape), recorded in the trace once."""
+        key = shapely.to_wkb(geom)
+        rid = self._region_keys.get(key)
+        if rid is None:
+            shapely.prepare(geom)
+            rid = len(self.regions)
+            self.regions.append(geom)
+            self._region_keys[key] = rid
+            tid = self.trace.region_id(_polygons(geom))
+            assert tid == rid
+        return rid
+
+    def polygon(self, state: WorldState, name: str) -> tuple[Point, ...]:
+        """The object's polygon at ``state``."""
+        i = self._index[name]
+        return self.scenario.obstacles[i].placed(state.poses[i])
+
+    def overlap(self, state: WorldState, region: int, parent: WorldState | None,
+                moved: Sequence[str]) -> tuple[str, ...]:
+        """See :meth:`PushSearch.overlap`."""
+        key = (state, region)
+        cached = self._overlaps.get(key)
+        if cached is not None:
+            return cached
+        geom = self.regions[region]
+        base = self._overlaps.get((parent, region)) if parent is not None else None
+        if base is None:
+            names = [o.name for o in self.scenario.obstacles]
+        else:
+            names = sorted(set(base) | set(moved), key=self._index.__getitem__)
+        out = []
+        for name in names:
+            if base is not None and name not in moved:
+                out.append(name)
+                continue
+            poly = shapely.Polygon(self.polygon(state, name))
+            if geom.intersects(poly) and geom.intersection(poly).area > AREA_EPS:
+                out.append(name)
+        result = tuple(out)
+        self._overlaps[key] = result
+        return result
+
+    def push(self, key: tuple[WorldState, str, int, int],
+             simulate: Callable[[], PushOutcome]) -> tuple[PushOutcome, bool]:
+        """The outcome of the push ``key`` = (state, object, direction, region), and whether cached."""
+        out = self._pushes.get(key)
+        if out is not None:
+            return out, True
+        out = self._pushes[key] = simulate()
+        return out, False
+
+    def sweep(self, key: tuple[int, str, int, int], make: Callable[[], BaseGeometry]) -> int:
+        """The region id of the sweep ``key`` = (region, object, direction, state id)."""
+        sweep = self._sweeps.get(key)
+        if sweep is None:
+            sweep = self._sweeps[key] = self.region(make())
+        return sweep
+
 
 @dataclass(frozen=True, slots=True)
 class SubgoalSolution:
@@ -410,13 +556,8 @@ class PushSearch:
         self.settings = settings
         self.trace = trace
         self.budget = budget
-        self._cache: dict[tuple[WorldState, str, int, int], PushOutcome] = {}
-        self._regions: list[BaseGeometry] = []
-        self._region_keys: dict[bytes, int] = {}
-        self._sweeps: dict[tuple[int, str, int, int], int] = {}
-        self._overlaps: dict[tuple[WorldState, int], tuple[str, ...]] = {}
+        self._cache = _SearchCache(scenario, trace)
         self._movable = {o.name: o.movable for o in scenario.obstacles}
-        self._index = {o.name: i for i, o in enumerate(scenario.obstacles)}
         self.angles = [2 * math.pi * k / settings.directions for k in range(settings.directions)]
 
     # ------------------------------------------------------------------ regions
@@ -435,16 +576,7 @@ class PushSearch:
             The region's id, the same for an equal shape; it is also its index in the
             trace's ``regions``.
         """
-        key = shapely.to_wkb(geom)
-        rid = self._region_keys.get(key)
-        if rid is None:
-            shapely.prepare(geom)
-            rid = len(self._regions)
-            self._regions.append(geom)
-            self._region_keys[key] = rid
-            tid = self.trace.region_id(_polygons(geom))
-            assert tid == rid
-        return rid
+        return self._cache.region(geom)
 
     def overlap(self, state: WorldState, region: int, parent: WorldState | None = None,
                 moved: Sequence[str] = ()) -> tuple[str, ...]:
@@ -467,49 +599,23 @@ class PushSearch:
         tuple of str
             The overlapping objects' names, in object order (cached per state and region).
         """
-        key = (state, region)
-        cached = self._overlaps.get(key)
-        if cached is not None:
-            return cached
-        geom = self._regions[region]
-        base = self._overlaps.get((parent, region)) if parent is not None else None
-        if base is None:
-            names = [o.name for o in self.scenario.obstacles]
-        else:
-            names = sorted(set(base) | set(moved), key=self._index.__getitem__)
-        out = []
-        for name in names:
-            if base is not None and name not in moved:
-                out.append(name)
-                continue
-            poly = shapely.Polygon(self._polygon(state, name))
-            if geom.intersects(poly) and geom.intersection(poly).area > AREA_EPS:
-                out.append(name)
-        result = tuple(out)
-        self._overlaps[key] = result
-        return result
-
-    def _polygon(self, state: WorldState, name: str) -> tuple[Point, ...]:
-        i = self._index[name]
-        return self.scenario.obstacles[i].placed(state.poses[i])
+        return self._cache.overlap(state, region, parent, moved)
 
     # ------------------------------------------------------------------ pushes
 
     def _simulate(self, state: WorldState, obj: str, k: int, region: int) -> tuple[PushOutcome, bool]:
-        key = (state, obj, k, region)
-        out = self._cache.get(key)
-        if out is not None:
-            return out, True
-        self.budget.spend_push()
-        t0 = time.perf_counter()
-        cap = self.settings.push_distance
-        # No cap (reading "push cap = none", design §1.1): math.inf asks the simulation
-        # for no rule (3), whatever its own default.
-        out = self.simulate_fn(state, Push(obj, self.angles[k], math.inf if cap is None else cap),
-                               self._regions[region])
-        self.budget.physics_time += time.perf_counter() - t0
-        self._cache[key] = out
-        return out, False
+        def simulate() -> PushOutcome:
+            self.budget.spend_push()
+            t0 = time.perf_counter()
+            cap = self.settings.push_distance
+            # No cap (reading "push cap = none", design §1.1): math.inf asks the simulation
+            # for no rule (3), whatever its own default.
+            out = self.simulate_fn(state, Push(obj, self.angles[k], math.inf if cap is None else cap),
+                                   self._cache.regions[region])
+            self.budget.physics_time += time.perf_counter() - t0
+            return out
+
+        return self._cache.push((state, obj, k, region), simulate)
 
     def reach(self, state: WorldState, obj: str, angle: float) -> float:
         """The longest push of ``obj`` along ``angle`` the search considers (cm).
@@ -546,12 +652,12 @@ class PushSearch:
         cap = self.settings.push_distance
         if cap is not None:
             return cap
-        return free_travel(self._polygon(state, obj), angle, self.scenario.room)
+        return free_travel(self._cache.polygon(state, obj), angle, self.scenario.room)
 
     def _can_leave(self, state: WorldState, obj: str, angle: float, region: int) -> bool:
         """Could the object leave the region along ``angle`` if nothing were in its way?"""
-        geom = self._regions[region]
-        poly = shapely.Polygon(self._polygon(state, obj))
+        geom = self._cache.regions[region]
+        poly = shapely.Polygon(self._cache.polygon(state, obj))
         cap = self.reach(state, obj, angle)
         # Samples 1.25 cm apart (8 over the paper's 10 cm cap); more over a longer reach.
         steps = 8 if self.settings.push_distance is not None else max(8, math.ceil(cap / 1.25))
@@ -614,10 +720,10 @@ class PushSearch:
             if order is not None:
                 on.sort(key=order)
             target = on[0]
-            sol = self._solve_subgoal(target, state, fp, depth_limit, placement, used, k_max)
+            sg = _Subgoal(target, fp, depth_limit, placement, self.overlap(state, fp), used, k_max)
+            sol = self._solve_subgoal(sg, state)
             if sol is None:
-                self.trace.emit("subgoal_failed", object=target, depth_limit=depth_limit,
-                                placement=placement)
+                self.trace.record(SubgoalFailed(target, depth_limit, placement))
                 return ClearResult(False, f"sub-goal {target} has no plan within Level "
                                    f"{depth_limit}", tuple(pushes), state)
             for p in sol.pushes:
@@ -630,119 +736,145 @@ class PushSearch:
                                tuple(pushes), state)
         return ClearResult(True, "footprint cleared", tuple(pushes), state)
 
-    def _solve_subgoal(
-        self, target: str, state: WorldState, fp: int, depth_limit: int, placement: int,
-        used: dict[str, int], k_max: int,
-    ) -> SubgoalSolution | None:
-        trace = self.trace
-        before = self.overlap(state, fp)
-        sid = trace.state_id(state)
-        root = trace.add_node(TraceNode(
-            id=len(trace.nodes), parent=None, level=0, depth_limit=depth_limit,
-            placement=placement, subgoal=target, object=None, angle=None, region=fp,
-            goal=target, status="root", result="", distance=0.0, blocking=None, moved=(),
-            before=sid, after=sid, overlap_before=before, overlap_after=before,
-        ))
-        trace.emit("subgoal", node=root.id, object=target, overlapping=list(before))
-        queue: deque[_Task] = deque([_Task(root.id, target, fp, state, (), 1, ())])
-        trace.emit("queued", node=root.id, object=target, level=1)
+    def _solve_subgoal(self, sg: _Subgoal, state: WorldState) -> SubgoalSolution | None:
+        """Means-end BFS for one sub-goal: Level 1, then Level k + 1 for blocking objects (Sec. IV-B)."""
+        root = self._record_root(sg, state)
+        queue = _Queue()
+        self._queue(queue, _Task(root.id, sg.target, sg.footprint, state, (), 1, ()))
         expanded: set[tuple[WorldState, str, int, tuple[tuple[str, int], ...]]] = set()
         levels_seen = {1}
-        trace.emit("level", level=1, object=target)
+        self._say(LevelEntered(1, sg.target), queue)
         while queue:
-            task = queue.popleft()
-            trace.emit("expand", node=task.parent, object=task.obj, level=task.level)
+            task = queue.popleft()  # BFS: the front task
+            self._say(NodeExpanded(task.parent, task.obj, task.level, **self._task_fields(task)), queue)
             key = (task.start, task.obj, task.region, task.stack)
-            if key in expanded:
-                trace.emit("pruned", node=task.parent, object=task.obj, reason="duplicate: "
-                           "this object was already pushed out of this region from this state")
+            if key in expanded:  # Sec. IV-C: a (state, object, region, goal) expanded before
+                self._prune(task, queue, "duplicate: this object was already pushed out of this "
+                            "region from this state")
                 continue
             expanded.add(key)
             if task.level not in levels_seen:
                 levels_seen.add(task.level)
-                trace.emit("level", level=task.level, object=task.obj)
-            region_now = self.overlap(task.start, task.region)
-            if task.obj not in region_now:
+                self._say(LevelEntered(task.level, task.obj), queue)
+            if task.obj not in self.overlap(task.start, task.region):
                 # A push further down the chain already moved this object out of its region:
                 # there is nothing to push (Sec. III asks d > 0 of every push).
-                trace.emit("pruned", node=task.parent, object=task.obj,
-                           reason=f"{task.obj} is already out of its region: no push needed")
-                if task.stack:  # means-end: go on up the chain, retry the object above
-                    up_obj, up_region = task.stack[-1]
-                    queue.appendleft(_Task(task.parent, up_obj, up_region, task.start, task.stack[:-1],
-                                           task.level, task.chain))
-                    trace.emit("queued", node=task.parent, object=up_obj, level=task.level, position=0)
-                elif len(self.overlap(task.start, fp)) < len(before):  # Sec. IV-C: the sub-goal test
-                    trace.emit("solved", node=task.parent, object=target, pushes=len(task.chain))
+                self._prune(task, queue, f"{task.obj} is already out of its region: no push needed")
+                if task.stack:  # Sec. IV-B means-end: go on up the chain, retry the object above
+                    self._queue(queue, task.retry_above(task.parent, task.start, task.chain), 0)
+                elif self._fewer_on_footprint(sg, task.start):  # Sec. IV-C: the sub-goal test
+                    self.trace.record(SubgoalSolved(task.parent, sg.target, len(task.chain)))
                     return SubgoalSolution(task.chain, task.start)
                 continue
-            in_chain = sum(1 for p in task.chain if p.object == task.obj)
-            if used.get(task.obj, 0) + in_chain >= k_max:
-                trace.emit("pruned", node=task.parent, object=task.obj,
-                           reason=f"{task.obj} has used its {k_max} pushes")
+            if sg.used.get(task.obj, 0) + task.pushes_of_obj() >= sg.k_max:  # Sec. III: k pushes per object
+                self._prune(task, queue, f"{task.obj} has used its {sg.k_max} pushes")
                 continue
-            start_id = trace.state_id(task.start)
-            start_overlap = self.overlap(task.start, fp)
-            retries: list[int] = []
-            for k, angle in enumerate(self.angles):
-                if not self._can_leave(task.start, task.obj, angle, task.region):
-                    trace.emit("pruned", node=task.parent, object=task.obj, angle=angle,
-                               reason="cannot leave its region in this direction")
-                    continue
-                out, cached = self._simulate(task.start, task.obj, k, task.region)
-                after = self.overlap(out.state, fp, task.start, out.moved)
-                cleared = out.status == "cleared"
-                top = not task.stack
-                if top and cleared:
-                    cleared = len(after) < len(before)  # Sec. IV-C: the sub-goal test
-                push = PlannedPush(task.obj, angle, out.distance, task.level)
-                result = ("solved" if top else "subgoal") if cleared else "failed"
-                node = trace.add_node(TraceNode(
-                    id=len(trace.nodes), parent=task.parent, level=task.level,
-                    depth_limit=depth_limit, placement=placement, subgoal=target,
-                    object=task.obj, angle=angle, region=task.region,
-                    goal=task.stack[-1][0] if task.stack else target, status=out.status,
-                    result=result, distance=out.distance, blocking=out.blocking,
-                    moved=out.moved, before=start_id, after=trace.state_id(out.state),
-                    overlap_before=start_overlap, overlap_after=after, cached=cached,
-                    frames=out.frames,
-                ))
-                trace.emit("push", node=node.id, object=task.obj, angle=angle,
-                           status=out.status, cached=cached)
-                if out.blocking is not None:
-                    trace.emit("blocker", node=node.id, object=out.blocking, blocked=task.obj)
-                if cleared:
-                    chain = (*task.chain, push)
-                    if top:
-                        trace.emit("solved", node=node.id, object=target, pushes=len(chain))
-                        return SubgoalSolution(chain, out.state)
-                    # Means-end: the blocker is out of the way; retry the object above it.
-                    # Retries go to the front of the queue (in order): they complete a chain.
-                    up_obj, up_region = task.stack[-1]
-                    queue.insert(len(retries), _Task(node.id, up_obj, up_region, out.state,
-                                                     task.stack[:-1], task.level, chain))
-                    trace.emit("queued", node=node.id, object=up_obj, level=task.level,
-                               position=len(retries))
-                    retries.append(node.id)
-                    continue
-                blocker = out.blocking
-                if (blocker is None or blocker == "wall" or not self._movable[blocker]
-                        or task.level >= depth_limit):
-                    continue
-                # Level k+1: move the blocker out of the region this object would sweep.
-                skey = (task.region, task.obj, k, start_id)
-                sweep = self._sweeps.get(skey)
-                if sweep is None:
-                    geom = push_sweep(self._polygon(task.start, task.obj), angle,
-                                      self._regions[task.region],
-                                      self.reach(task.start, task.obj, angle))
-                    sweep = self.region(geom)
-                    self._sweeps[skey] = sweep
-                queue.append(_Task(node.id, blocker, sweep, task.start,
-                                   (*task.stack, (task.obj, task.region)), task.level + 1,
-                                   task.chain))
-                trace.emit("queued", node=node.id, object=blocker, level=task.level + 1)
+            solution = self._expand(sg, task, queue)
+            if solution is not None:
+                return solution
         return None
+
+    def _expand(self, sg: _Subgoal, task: _Task, queue: _Queue) -> SubgoalSolution | None:
+        """Every push direction of the task's object; queue retries and Level k + 1 tasks (Sec. IV-B)."""
+        start_overlap = self.overlap(task.start, sg.footprint)
+        retries = 0
+        for k, angle in enumerate(self.angles):
+            if not self._can_leave(task.start, task.obj, angle, task.region):
+                self._say(Pruned(task.parent, task.obj, angle, reason="cannot leave its region in this "
+                                 "direction"), queue)
+                continue
+            out, cached = self._simulate(task.start, task.obj, k, task.region)
+            after = self.overlap(out.state, sg.footprint, task.start, out.moved)
+            top = not task.stack  # the sub-goal object itself, not a blocking object
+            left = out.status == "cleared"  # termination rule (2): it left its region
+            solved = top and left and self._fewer(sg, after)  # Sec. IV-C: the sub-goal test
+            moved_away = left and not top
+            result = "solved" if solved else "subgoal" if moved_away else "failed"
+            node = self._record_push(sg, task, angle, out, cached, (start_overlap, after), result, queue)
+            chain = (*task.chain, PlannedPush(task.obj, angle, out.distance, task.level))
+            if solved:
+                self.trace.record(SubgoalSolved(node, sg.target, len(chain)))
+                return SubgoalSolution(chain, out.state)
+            if moved_away:
+                # Sec. IV-B means-end: the blocker is out of the way; retry the object above
+                # it, at the FRONT of the queue (in order): a retry completes a chain.
+                self._queue(queue, task.retry_above(node, out.state, chain), retries)
+                retries += 1
+            elif self._pushable(out.blocking) and task.level < sg.depth_limit:
+                # Sec. IV-B Level k+1: from the same start state, push the blocking object
+                # out of the region this object would sweep along this direction.
+                sweep = self._sweep(task, k, angle)
+                self._queue(queue, _Task(node, out.blocking, sweep, task.start,
+                                         (*task.stack, (task.obj, task.region)), task.level + 1, task.chain))
+        return None
+
+    def _fewer(self, sg: _Subgoal, after: tuple[str, ...]) -> bool:
+        """Sec. IV-C, the sub-goal test: fewer objects overlap the footprint than before."""
+        return len(after) < len(sg.before)
+
+    def _fewer_on_footprint(self, sg: _Subgoal, state: WorldState) -> bool:
+        return self._fewer(sg, self.overlap(state, sg.footprint))
+
+    def _pushable(self, blocker: str | None) -> TypeGuard[str]:
+        """A blocking object that Level k + 1 may push: a movable object, not a wall."""
+        return blocker is not None and blocker != "wall" and self._movable[blocker]
+
+    def _sweep(self, task: _Task, k: int, angle: float) -> int:
+        """The region ``task.obj`` would sweep along direction ``k`` (``geometry.push_sweep``)."""
+        def make() -> BaseGeometry:
+            return push_sweep(self._cache.polygon(task.start, task.obj), angle,
+                              self._cache.regions[task.region], self.reach(task.start, task.obj, angle))
+
+        return self._cache.sweep((task.region, task.obj, k, self.trace.state_id(task.start)), make)
+
+    # ------------------------------------------------------------------ what the trace records
+
+    def _say(self, event: TypedEvent, queue: _Queue) -> None:
+        """Record an event of the search with the queue after it."""
+        self.trace.record(dataclasses.replace(event, queue=queue.view()))
+
+    def _task_fields(self, task: _Task) -> dict[str, Any]:
+        return {"state": self.trace.state_id(task.start), "region": task.region, "stack": task.stack}
+
+    def _queue(self, queue: _Queue, task: _Task, position: int | None = None) -> None:
+        """Put ``task`` in the queue: at the back, or at ``position`` (a retry, at the front)."""
+        if position is None:
+            queue.append(task)
+        else:
+            queue.insert(position, task)
+        self._say(TaskQueued(task.parent, task.obj, task.level, position, **self._task_fields(task)), queue)
+
+    def _prune(self, task: _Task, queue: _Queue, reason: str) -> None:
+        self._say(Pruned(task.parent, task.obj, reason=reason), queue)
+
+    def _record_root(self, sg: _Subgoal, state: WorldState) -> TraceNode:
+        """The root node of a sub-goal's tree, and its SubgoalStarted event."""
+        sid = self.trace.state_id(state)
+        root = self.trace.add_node(TraceNode(
+            id=len(self.trace.nodes), parent=None, level=0, depth_limit=sg.depth_limit,
+            placement=sg.placement, subgoal=sg.target, object=None, angle=None, region=sg.footprint,
+            goal=sg.target, status="root", result="", distance=0.0, blocking=None, moved=(),
+            before=sid, after=sid, overlap_before=sg.before, overlap_after=sg.before,
+        ))
+        self.trace.record(SubgoalStarted(root.id, sg.target, sg.before))
+        return root
+
+    def _record_push(self, sg: _Subgoal, task: _Task, angle: float, out: PushOutcome, cached: bool,
+                     overlaps: tuple[tuple[str, ...], tuple[str, ...]], result: str, queue: _Queue) -> int:
+        """A push's node, its PushSimulated event and, if it met one, its BlockerFound event."""
+        node = self.trace.add_node(TraceNode(
+            id=len(self.trace.nodes), parent=task.parent, level=task.level,
+            depth_limit=sg.depth_limit, placement=sg.placement, subgoal=sg.target,
+            object=task.obj, angle=angle, region=task.region,
+            goal=task.stack[-1][0] if task.stack else sg.target, status=out.status,
+            result=result, distance=out.distance, blocking=out.blocking,
+            moved=out.moved, before=self.trace.state_id(task.start), after=self.trace.state_id(out.state),
+            overlap_before=overlaps[0], overlap_after=overlaps[1], cached=cached, frames=out.frames,
+        ))
+        self._say(PushSimulated(node.id, task.obj, angle, out.status, cached), queue)
+        if out.blocking is not None:
+            self._say(BlockerFound(node.id, out.blocking, task.obj), queue)
+        return node.id
 
 
 def free_travel(vertices: Sequence[Point], angle: float, room: Room) -> float:

@@ -7,13 +7,14 @@ A :class:`SearchTrace` holds
   polygons, by index;
 * ``nodes`` — one :class:`TraceNode` per push tried: its tree parent, level, the push, its
   outcome, the states before and after, and the animation frames;
-* ``events`` — every step in order (:class:`TraceEvent`): IDBFS depth raised, placement
-  sampled, sub-goal started, node queued, node expanded, push simulated, blocking object
-  found, pruned (with the reason), sub-goal solved, plan found.
+* ``events`` — every step in order, as the typed events of :mod:`namo_edu.events` (IDBFS
+  depth raised, footprint sampled, sub-goal started, task queued, node expanded, push
+  simulated, blocking object found, pruned with the reason, sub-goal solved, plan found),
+  each with the BFS queue after it; the trace records what the search produces.
 
 Nothing here imports pymunk or a planner: a trace saved to JSON reloads and is stepped
 through anywhere. Queries such as :meth:`SearchTrace.queue_at` are pure functions of the
-trace and a cursor.
+trace and a cursor: they read the events' fields.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from .events import EVENT_TYPES, Event, Queue, from_record, replay
 from .model import (
     Frame,
     NamoError,
@@ -125,7 +127,11 @@ class TraceNode:
 
 @dataclass(frozen=True, slots=True)
 class TraceEvent:
-    """One step of a search, in order: ``kind`` and its plain-data fields.
+    """An untyped event: ``kind`` and its plain-data fields.
+
+    A trace file's event of a kind this version does not know reads back as one; a reader
+    may also build one by hand. The search and the planners produce the typed events of
+    :mod:`namo_edu.events`.
 
     Parameters
     ----------
@@ -143,6 +149,11 @@ class TraceEvent:
         """The node the event concerns (its ``node`` field), or None."""
         n = self.data.get("node")
         return int(n) if n is not None else None
+
+    @property
+    def queue(self) -> Queue:
+        """No queue is known after an untyped event: empty."""
+        return ()
 
 
 @dataclass
@@ -164,8 +175,8 @@ class SearchTrace:
         Regions (lists of polygons).
     nodes : list of TraceNode
         Every push tried, and the sub-goal roots.
-    events : list of TraceEvent
-        Every step, in order.
+    events : list of Event
+        Every step, in order (:mod:`namo_edu.events`).
     rrt : list of dict
         Every RRT-Connect attempt: sample, depth, scale, area, success, reason,
         iterations, both trees, where they met, the path.
@@ -180,7 +191,7 @@ class SearchTrace:
     states: list[WorldState] = field(default_factory=list)
     regions: list[list[list[Point]]] = field(default_factory=list)
     nodes: list[TraceNode] = field(default_factory=list)
-    events: list[TraceEvent] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
     rrt: list[dict[str, Any]] = field(default_factory=list)
     scene: Scenario | None = None
     reading: dict[str, Any] = field(default_factory=dict)
@@ -222,19 +233,30 @@ class SearchTrace:
         self.regions.append(polygons)
         return len(self.regions) - 1
 
+    def record(self, event: Event) -> None:
+        """Record the next event, as the search or a planner produced it.
+
+        Parameters
+        ----------
+        event
+            A typed event of :mod:`namo_edu.events`.
+        """
+        self.events.append(event)
+
     def emit(self, kind: str, **data: Any) -> None:
-        """Record the next event.
+        """Record the next event from its kind name and trace-file fields.
 
         Parameters
         ----------
         kind
             ``depth``, ``placement``, ``subgoal``, ``queued``, ``level``, ``expand``,
             ``push``, ``blocker``, ``pruned``, ``solved``, ``subgoal_failed``, ``shrink``
-            or ``plan``.
+            or ``plan`` (the keys of :data:`namo_edu.events.EVENT_TYPES`); another kind is
+            recorded as a :class:`TraceEvent`.
         **data
-            Its plain-data fields (JSON-able).
+            Its plain-data fields (JSON-able); derived fields (``queue``, …) are left empty.
         """
-        self.events.append(TraceEvent(kind, data))
+        self.events.append(from_record(kind, data) if kind in EVENT_TYPES else TraceEvent(kind, data))
 
     def add_node(self, node: TraceNode) -> TraceNode:
         """Record a search-tree node; its ``id`` must be the next index.
@@ -314,29 +336,21 @@ class SearchTrace:
 
         Each task pushes ``object`` from the state after ``node``. Retries go where the
         search put them (the front), new Level-k tasks to the back; a finished sub-goal
-        drops what still waits.
+        drops what still waits. The event holds the queue (:attr:`namo_edu.events.Event.queue`).
 
         Parameters
         ----------
         step
-            An event index.
+            An event index (past the end: the last event).
 
         Returns
         -------
         list of (int, str, int)
-            Front first.
+            Front first (:class:`namo_edu.events.QueuedTask` tuples).
         """
-        queue: list[tuple[int, str, int]] = []
-        for ev in self.events[: step + 1]:
-            if ev.kind == "queued":
-                pos = ev.data.get("position")
-                task = (int(ev.data["node"]), str(ev.data["object"]), int(ev.data["level"]))
-                queue.insert(len(queue) if pos is None else int(pos), task)
-            elif ev.kind == "expand":
-                queue = [t for t in queue if t[0] != int(ev.data["node"])]
-            elif ev.kind in ("subgoal", "placement", "subgoal_failed", "solved", "plan"):
-                queue.clear()  # the sub-goal's search is over: its waiting tasks are dropped
-        return queue
+        if not self.events:
+            return []
+        return list(self.events[min(step, len(self.events) - 1)].queue)
 
     def children(self, node_id: int) -> list[TraceNode]:
         """The nodes hanging under ``node_id`` in the search tree.
@@ -450,7 +464,8 @@ class SearchTrace:
         rrt = data.get("rrt", [])
         trace.rrt = [r.attempt(a, f"rrt[{i}]") for i, a in enumerate(r.items(rrt, "rrt"))]
         r.sizes["attempt"] = len(trace.rrt)
-        trace.events = [r.event(e, f"events[{i}]") for i, e in enumerate(r.items(data["events"], "events"))]
+        records = [r.event(e, f"events[{i}]") for i, e in enumerate(r.items(data["events"], "events"))]
+        trace.events = replay(records, trace.nodes)
         reading = data.get("reading")
         if reading is not None and not isinstance(reading, dict):
             raise r.fail("reading", f"must be an object (the switches of design §1.1), got {_kind(reading)}")
@@ -508,12 +523,12 @@ def _node_to_dict(n: TraceNode) -> dict[str, Any]:
 #: an object of the scene, ``blocking`` one or ``"wall"``.
 _EVENT_FIELDS: dict[str, dict[str, str]] = {
     "depth": {"depth": "int"},
-    "placement": {"index": "int"},
+    "placement": {"index": "int", "depth": "int"},
     "subgoal": {"node": "node", "object": "name", "overlapping": "names"},
     "queued": {"node": "node", "object": "name", "level": "int"},
     "level": {"level": "int", "object": "name"},
     "expand": {"node": "node", "object": "name", "level": "int"},
-    "push": {"node": "node"},
+    "push": {"node": "node", "object": "name", "angle": "number", "status": "str", "cached": "bool"},
     "blocker": {"node": "node", "object": "blocking", "blocked": "name"},
     "pruned": {"reason": "str"},
     "solved": {"node": "node", "object": "name", "pushes": "int"},
@@ -661,7 +676,7 @@ class _TraceReader(_Reader):
         pusher = None if f["pusher"] is None else self.pose(f["pusher"], f"{fld}.pusher")
         return Frame(self.number(f["t"], f"{fld}.t"), pusher, tuple(poses))
 
-    def event(self, e: Any, fld: str) -> TraceEvent:
+    def event(self, e: Any, fld: str) -> tuple[str, dict[str, Any]]:
         e = self.require(e, fld, ("kind",))
         kind = self.value(e["kind"], f"{fld}.kind", "str")
         fields = dict(_EVENT_FIELDS.get(kind, {}))
@@ -683,7 +698,7 @@ class _TraceReader(_Reader):
             self.integer(e["position"], f"{fld}.position")
         if kind == "placement" and "path" in e:
             self.path(e["path"], f"{fld}.path")
-        return TraceEvent(kind, {k: v for k, v in e.items() if k != "kind"})
+        return kind, {k: v for k, v in e.items() if k != "kind"}
 
     def path(self, v: Any, fld: str) -> int:
         """A list of poses (a path, a tree's nodes), checked at once; element by element on failure.

@@ -13,7 +13,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from namo_edu import narration as nar
-from namo_edu.trace import SearchTrace, TraceEvent, TraceNode
+from namo_edu.events import replay
+from namo_edu.trace import SearchTrace, TraceNode
 
 FIG4_HEADER = "IDBFS depth 2 · sample 3 · sub-goal o13"
 RULE1 = "termination rule 1: an object hit a wall or an object that cannot be pushed"
@@ -250,19 +251,31 @@ def test_queue_items_carry_node_object_and_level(fig4: SearchTrace) -> None:
 
 
 def test_retries_go_to_the_front_new_tasks_to_the_back() -> None:
-    """A hand-made trace: two Level-2 tasks wait when a retry is queued at position 0."""
+    """A hand-made trace file: two Level-2 tasks wait when a retry is queued at position 0.
+
+    The queue a trace file's events leave is replayed when it is read (``events.replay``):
+    the same queue the search put in each event.
+    """
     trace = SearchTrace("toy", "straight")
-    trace.events = [
-        TraceEvent("subgoal", {"node": 0, "object": "a", "overlapping": ["a"]}),
-        TraceEvent("queued", {"node": 0, "object": "a", "level": 1}),
-        TraceEvent("expand", {"node": 0, "object": "a", "level": 1}),
-        TraceEvent("queued", {"node": 1, "object": "b", "level": 2}),
-        TraceEvent("queued", {"node": 2, "object": "c", "level": 2}),
-        TraceEvent("expand", {"node": 1, "object": "b", "level": 2}),
-        TraceEvent("queued", {"node": 3, "object": "a", "level": 2, "position": 0}),
-        TraceEvent("queued", {"node": 4, "object": "a", "level": 2, "position": 1}),
-        TraceEvent("subgoal", {"node": 5, "object": "d", "overlapping": ["d"]}),
+    roots = (0, 5)
+    trace.nodes = [TraceNode(id=i, parent=None if i in roots else 0, level=0 if i in roots else 1,
+                             depth_limit=2, placement=0, subgoal="a", object=None if i in roots else "a",
+                             angle=None if i in roots else 0.0, region=0, goal="a",
+                             status="root" if i in roots else "blocked",
+                             result="" if i in roots else "failed", distance=0.0, blocking=None, moved=(),
+                             before=0, after=0, overlap_before=(), overlap_after=()) for i in range(6)]
+    records = [
+        ("subgoal", {"node": 0, "object": "a", "overlapping": ["a"]}),
+        ("queued", {"node": 0, "object": "a", "level": 1}),
+        ("expand", {"node": 0, "object": "a", "level": 1}),
+        ("queued", {"node": 1, "object": "b", "level": 2}),
+        ("queued", {"node": 2, "object": "c", "level": 2}),
+        ("expand", {"node": 1, "object": "b", "level": 2}),
+        ("queued", {"node": 3, "object": "a", "level": 2, "position": 0}),
+        ("queued", {"node": 4, "object": "a", "level": 2, "position": 1}),
+        ("subgoal", {"node": 5, "object": "d", "overlapping": ["d"]}),
     ]
+    trace.events = replay(records, trace.nodes)
     assert labels(trace, 4) == ["b after n1 (L2)", "c after n2 (L2)"]
     assert labels(trace, 6) == ["a after n3 (L2)", "c after n2 (L2)"]
     assert labels(trace, 7) == ["a after n3 (L2)", "a after n4 (L2)", "c after n2 (L2)"]

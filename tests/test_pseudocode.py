@@ -2,7 +2,7 @@
 
 The table ``EVENT_LINES`` must give a line to every event kind the planners emit: the kinds
 are read from real traces (the committed fixtures and a small ``mincol`` run planned here)
-and from the planners' source (every ``trace.emit`` call, and every reason a ``pruned`` event
+and from the planners' source (every typed event they build, and every reason a ``pruned`` event
 gives). The explorers then highlight exact lines at exact steps of the fixture traces, found
 by what happens there (the first Level 2 expansion, the first blocking object, …), never by
 a raw index.
@@ -11,6 +11,7 @@ a raw index.
 from __future__ import annotations
 
 import ast
+import dataclasses
 import re
 from collections.abc import Iterator
 from pathlib import Path
@@ -20,6 +21,7 @@ from player_helpers import players
 
 import namo_edu
 from namo_edu import pseudocode as pc
+from namo_edu.events import EVENT_TYPES
 from namo_edu.planners import plan
 from namo_edu.scenarios import fig3_scene
 from namo_edu.trace import SearchTrace, TraceEvent
@@ -70,19 +72,36 @@ def test_the_table_has_the_kinds_the_trace_documents() -> None:
     assert kinds == set(pc.EVENT_LINES)
 
 
-def _emit_calls() -> Iterator[tuple[str, ast.Call]]:
-    """Every ``….trace.emit("kind", …)`` call in the package's source."""
+#: Event class name → kind name (the one table of namo_edu.events).
+CLASS_KINDS = {cls.__name__: kind for kind, cls in EVENT_TYPES.items()}
+
+
+def _event_calls() -> Iterator[tuple[str, str, dict[str, ast.expr]]]:
+    """Every typed event the package's source builds: ``NodeExpanded(…)``, ``Pruned(…)``, …
+
+    Yields the place, the kind and the arguments by field name (positional ones named by the
+    class's fields). The push search's ``self._prune(task, queue, reason)`` builds a pruned
+    task event (with a node): it counts as one.
+    """
     for path in sorted(PACKAGE.rglob("*.py")):
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-            if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
-                    and node.func.attr == "emit" and ast.unparse(node.func.value).endswith("trace")
-                    and node.args and isinstance(node.args[0], ast.Constant)
-                    and isinstance(node.args[0].value, str)):
-                yield f"{path.relative_to(PACKAGE.parent)}:{node.lineno}", node
+            if not isinstance(node, ast.Call):
+                continue
+            name = node.func.id if isinstance(node.func, ast.Name) else (
+                node.func.attr if isinstance(node.func, ast.Attribute) else "")
+            where = f"{path.relative_to(PACKAGE.parent)}:{node.lineno}"
+            if name in CLASS_KINDS:
+                names = [f.name for f in dataclasses.fields(EVENT_TYPES[CLASS_KINDS[name]]) if f.init
+                         and not f.kw_only]
+                args = dict(zip(names, node.args, strict=False))
+                args.update({kw.arg: kw.value for kw in node.keywords if kw.arg})
+                yield where, CLASS_KINDS[name], args
+            elif name == "_prune" and len(node.args) == 3:
+                yield where, "pruned", {"node": node.args[0], "reason": node.args[2]}
 
 
 def _literal_text(node: ast.expr) -> str:
-    """The constant parts of a string or f-string (the reason a pruned event gives)."""
+    """The constant parts of a string, f-string or implicit concatenation (a pruned reason)."""
     if isinstance(node, ast.Constant):
         return str(node.value)
     if isinstance(node, ast.JoinedStr):
@@ -90,18 +109,16 @@ def _literal_text(node: ast.expr) -> str:
     raise AssertionError(f"not a string literal: {ast.unparse(node)}")
 
 
-def test_every_emit_in_the_source_has_a_line() -> None:
-    """Each call site's kind is in the table; each pruned reason maps to the line that prunes."""
-    calls = list(_emit_calls())
-    assert len(calls) >= 25, [where for where, _ in calls]  # planners.py and push_search.py
+def test_every_event_in_the_source_has_a_line() -> None:
+    """Each event the source builds has a row; each pruned reason maps to the line that prunes."""
+    calls = list(_event_calls())
+    assert len(calls) >= 20, [where for where, _, _ in calls]  # planners.py and push_search.py
     kinds = set()
-    for where, call in calls:
-        kind = call.args[0].value  # type: ignore[attr-defined]
+    for where, kind, keys in calls:
         kinds.add(kind)
-        assert kind in pc.EVENT_LINES, f"{where}: emits {kind!r}, which has no row in EVENT_LINES"
-        if kind != "pruned":
-            continue
-        keys = {kw.arg: kw.value for kw in call.keywords}
+        assert kind in pc.EVENT_LINES, f"{where}: builds {kind!r}, which has no row in EVENT_LINES"
+        if kind != "pruned" or isinstance(keys["reason"], ast.Name):
+            continue  # (a helper forwarding its reason: its callers are checked)
         reason = _literal_text(keys["reason"])
         if "node" in keys:  # a task or direction of the push search
             data = {"node": 0, "object": "o1", "reason": reason}
@@ -114,7 +131,7 @@ def test_every_emit_in_the_source_has_a_line() -> None:
         else:  # a footprint sample
             line = pc.line_of(TraceEvent("pruned", {"placement": 0, "reason": reason}), "idbfs")
             assert line in (6, 10), f"{where}: pruned sample {reason!r} has no line of Algorithm 3"
-    assert kinds == set(pc.EVENT_LINES)
+    assert kinds == set(pc.EVENT_LINES) == set(EVENT_TYPES)
 
 
 @pytest.mark.parametrize("data, line", [
