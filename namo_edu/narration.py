@@ -35,7 +35,22 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from .events import Event, TaskQueued
+from .events import (
+    BlockerFound,
+    DepthRaised,
+    Event,
+    FootprintSampled,
+    LevelEntered,
+    NodeExpanded,
+    PlanFinished,
+    Pruned,
+    PushSimulated,
+    ShrinkStep,
+    SubgoalFailed,
+    SubgoalSolved,
+    SubgoalStarted,
+    TaskQueued,
+)
 from .model import Scenario, WorldState
 from .trace import SearchTrace, TraceNode
 
@@ -480,76 +495,77 @@ def narrate(trace: SearchTrace, step: int) -> str:
         The narration (also the step's alt text).
     """
     ev: Event = trace.events[step]
-    d = ev.data
-    kind = ev.kind
-    if kind == "depth":
-        if int(d["depth"]) == 0:
+    if isinstance(ev, DepthRaised):
+        if ev.depth == 0:
             return "IDBFS depth 0: look for a footprint that no object overlaps, with no push."
-        return (f"IDBFS depth {d['depth']}: fresh footprint samples, each searched with "
-                f"Level 1 … Level {d['depth']}.")
-    if kind == "placement":
-        objs = list(d.get("objects", []))
-        if "path" in d:
-            where = f"Candidate path {d['index']} (found at scale {float(d['scale']):.2f})"
-        else:
-            where = (f"Footprint sample {d['index']}: the straight path at "
-                     f"({float(d['center'][0]):.1f}, {float(d['center'][1]):.1f}), "
-                     f"{deg(float(d['angle']))},")
-        if not objs:
-            return f"{where} overlaps no object: the robot can drive it, no push needed."
-        tail = " At IDBFS depth 0 no push is allowed: next sample." if int(d.get("depth", 1)) == 0 else ""
-        return f"{where} overlaps {_names(objs)} ({float(d['overlap']):.1f} cm²).{tail}"
-    if kind == "pruned":
-        if "placement" in d:
-            return f"Sample {d['placement']} skipped: {d['reason']}."
-        if "angle" in d:
-            return f"{d['object']} at {deg(float(d['angle']))} skipped: it {d['reason']}."
-        return f"Task {d['object']} after n{d['node']} skipped: {d['reason']}."
-    if kind == "subgoal":
-        return (f"Sub-goal: clear {d['object']} off the footprint "
-                f"(objects on it: {_names(list(d['overlapping']))}).")
-    if kind == "queued":
-        if d.get("position") is not None:
-            pos = int(d["position"])
-            where = "at the front" if pos == 0 else f"at position {pos + 1}, behind the earlier retries"
-            return (f"Queued {where}: retry {d['object']} from the state after n{d['node']} "
-                    f"(Level {d['level']}).")
-        if int(d["level"]) == 1:
-            return f"Queued: every push direction of {d['object']} (Level 1)."
-        blocked = trace.nodes[int(d["node"])].object
-        return (f"Queued: push {d['object']}, which blocked {blocked} at n{d['node']} "
-                f"(Level {d['level']}).")
-    if kind == "level":
-        if int(d["level"]) == 1:
-            return f"Level 1: every push direction of {d['object']} from the current state."
-        return (f"Level {d['level']}: the Level-{int(d['level']) - 1} pushes failed; back at the "
-                f"state before them, move each blocking object out of the way.")
-    if kind == "expand":
-        return (f"Expanding n{d['node']}: try every push direction of {d['object']} "
-                f"(Level {d['level']}).")
-    if kind == "push":
-        return _push_sentence(trace, trace.nodes[int(d["node"])], step)
-    if kind == "blocker":
-        if trace.nodes[int(d["node"])].status != "blocked":
-            return (f"On the way, {d['blocked']} touched {d['object']} (node n{d['node']}); "
-                    f"the push still went on.")
-        return f"Blocking object: {d['object']} blocked {d['blocked']} (node n{d['node']})."
-    if kind == "solved":
-        chain = _chain_pushes(trace, int(d["node"]))
-        return f"Sub-goal {d['object']} solved with {d['pushes']} push(es): {chain}."
-    if kind == "subgoal_failed":
-        return (f"Sub-goal {d['object']} has no plan within Level {d['depth_limit']}: "
-                f"this footprint sample is given up.")
-    if kind == "shrink":
-        rung = f"scale {float(d['scale']):.2f} (area {100 * float(d['area']):.0f} %)"
-        if d["success"]:
+        return (f"IDBFS depth {ev.depth}: fresh footprint samples, each searched with "
+                f"Level 1 … Level {ev.depth}.")
+    if isinstance(ev, FootprintSampled):
+        return _sample_sentence(ev)
+    if isinstance(ev, Pruned):
+        if ev.placement is not None:
+            return f"Sample {ev.placement} skipped: {ev.reason}."
+        if ev.angle is not None:
+            return f"{ev.object} at {deg(ev.angle)} skipped: it {ev.reason}."
+        return f"Task {ev.object} after n{ev.node} skipped: {ev.reason}."
+    if isinstance(ev, ShrinkStep):
+        rung = f"scale {ev.scale:.2f} (area {100 * ev.area:.0f} %)"
+        if ev.success:
             return f"Shrink step: RRT-Connect with the body at {rung} found a path."
-        return f"Shrink step: RRT-Connect with the body at {rung} failed ({d['reason']}); shrink again."
-    if kind == "plan":
-        if d["success"]:
-            return f"Plan found with {d['pushes']} push(es)."
-        return f"No plan: {d['reason']}."
-    return f"{kind}: {d}"
+        return f"Shrink step: RRT-Connect with the body at {rung} failed ({ev.reason}); shrink again."
+    if isinstance(ev, PlanFinished):
+        return f"Plan found with {ev.pushes} push(es)." if ev.success else f"No plan: {ev.reason}."
+    return _search_sentence(trace, ev, step)
+
+
+def _sample_sentence(ev: FootprintSampled) -> str:
+    """A footprint sample (Sec. IV-A): where it is, what it overlaps."""
+    if ev.path is not None:
+        where = f"Candidate path {ev.index} (found at scale {float(ev.scale or 0.0):.2f})"
+    else:
+        cx, cy = ev.center or (0.0, 0.0)
+        where = f"Footprint sample {ev.index}: the straight path at ({cx:.1f}, {cy:.1f}), {deg(ev.angle)},"
+    if not ev.objects:
+        return f"{where} overlaps no object: the robot can drive it, no push needed."
+    tail = " At IDBFS depth 0 no push is allowed: next sample." if ev.depth == 0 else ""
+    return f"{where} overlaps {_names(ev.objects)} ({ev.overlap:.1f} cm²).{tail}"
+
+
+def _search_sentence(trace: SearchTrace, ev: Event, step: int) -> str:
+    """An event of one sub-goal's push search (Sec. IV-B, IV-C)."""
+    if isinstance(ev, SubgoalStarted):
+        return (f"Sub-goal: clear {ev.object} off the footprint "
+                f"(objects on it: {_names(ev.overlapping)}).")
+    if isinstance(ev, TaskQueued):
+        if ev.position is not None:
+            where = ("at the front" if ev.position == 0
+                     else f"at position {ev.position + 1}, behind the earlier retries")
+            return (f"Queued {where}: retry {ev.object} from the state after n{ev.node} "
+                    f"(Level {ev.level}).")
+        if ev.level == 1:
+            return f"Queued: every push direction of {ev.object} (Level 1)."
+        blocked = trace.nodes[ev.node].object
+        return f"Queued: push {ev.object}, which blocked {blocked} at n{ev.node} (Level {ev.level})."
+    if isinstance(ev, LevelEntered):
+        if ev.level == 1:
+            return f"Level 1: every push direction of {ev.object} from the current state."
+        return (f"Level {ev.level}: the Level-{ev.level - 1} pushes failed; back at the "
+                f"state before them, move each blocking object out of the way.")
+    if isinstance(ev, NodeExpanded):
+        return f"Expanding n{ev.node}: try every push direction of {ev.object} (Level {ev.level})."
+    if isinstance(ev, PushSimulated):
+        return _push_sentence(trace, trace.nodes[ev.node], step)
+    if isinstance(ev, BlockerFound):
+        if trace.nodes[ev.node].status != "blocked":
+            return (f"On the way, {ev.blocked} touched {ev.object} (node n{ev.node}); "
+                    f"the push still went on.")
+        return f"Blocking object: {ev.object} blocked {ev.blocked} (node n{ev.node})."
+    if isinstance(ev, SubgoalSolved):
+        return f"Sub-goal {ev.object} solved with {ev.pushes} push(es): {_chain_pushes(trace, ev.node)}."
+    if isinstance(ev, SubgoalFailed):
+        return (f"Sub-goal {ev.object} has no plan within Level {ev.depth_limit}: "
+                f"this footprint sample is given up.")
+    return f"{ev.kind}: {ev.data}"
 
 
 def _chain_pushes(trace: SearchTrace, node_id: int) -> str:
