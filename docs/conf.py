@@ -166,8 +166,10 @@ napoleon_use_ivar = True  # "Attributes" as fields: no second target beside auto
 API_MODULES = [
     "namo_edu.polygon", "namo_edu.model", "namo_edu.files", "namo_edu.se2", "namo_edu.geometry",
     "namo_edu.physics", "namo_edu.scenarios", "namo_edu.placement", "namo_edu.push_search", "namo_edu.rrt",
-    "namo_edu.planners", "namo_edu.trace", "namo_edu.validate", "namo_edu.readings", "namo_edu.trials",
-    "namo_edu.runner", "namo_edu.tables", "namo_edu.experiments", "namo_edu.reports", "namo_edu.viz",
+    "namo_edu.planners", "namo_edu.events", "namo_edu.trace", "namo_edu.validate", "namo_edu.readings",
+    "namo_edu.trials",
+    "namo_edu.runner", "namo_edu.tables", "namo_edu.experiments", "namo_edu.reports", "namo_edu.exercises",
+    "namo_edu.viz",
 ]
 OPTIONAL_API_MODULES = ["namo_edu.narration", "namo_edu.pseudocode", "namo_edu.views", "namo_edu.comparison",
                         "namo_edu.widgets", "namo_edu.course"]

@@ -23,10 +23,9 @@ from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from .geometry import overlapping
 from .planners import PlanResult
+from .tables import SUMMARY_HEADER, summarize
 from .trace import SearchTrace
-from .viz import plan_footprint
 
 #: What a ``pruned`` event's reason contains → the rule's short name, and what one prune
 #: spares: ``"push"`` (one direction not simulated), ``"expansion"`` (a task not expanded:
@@ -141,76 +140,6 @@ def search_effort(trace: SearchTrace, directions: int = 24) -> SearchEffort:
     pruned = Counter(prune_rule(str(e.data.get("reason", ""))) for e in trace.events if e.kind == "pruned")
     expansions = sum(1 for e in trace.events if e.kind == "expand")
     return SearchEffort(len(pushes) - cached, cached, expansions, dict(sorted(pruned.items())), directions)
-
-
-@dataclass(frozen=True)
-class PlanSummary:
-    """One planner's result on a room, in the numbers the comparison shows.
-
-    Parameters
-    ----------
-    planner
-        ``"rrt"``, ``"straight"`` or ``"mincol"``.
-    success
-        Whether it found a plan.
-    reason
-        Its reason (why it failed, or what kind of plan it is).
-    pushes
-        Pushes in the plan.
-    simulated
-        Pushes the search simulated (its ``pushes_simulated`` statistic).
-    time_s
-        Planner time (s).
-    footprint_area
-        Area (cm²) of the region the plan cleared — its corridor, or the full-size body along
-        its path; None for a failure or the baseline.
-    on_footprint
-        Objects on that region at the start.
-    """
-
-    planner: str
-    success: bool
-    reason: str
-    pushes: int
-    simulated: int
-    time_s: float
-    footprint_area: float | None
-    on_footprint: tuple[str, ...]
-
-    def cells(self) -> tuple[str, ...]:
-        """The row's cells under :data:`SUMMARY_HEADER`, as text.
-
-        Returns
-        -------
-        tuple of str
-        """
-        area = "—" if self.footprint_area is None else f"{self.footprint_area:.1f}"
-        return (self.planner, "yes" if self.success else f"no: {self.reason}", str(self.pushes),
-                str(self.simulated), f"{self.time_s:.1f}", area, ", ".join(self.on_footprint) or "—")
-
-
-#: The columns of a :class:`PlanSummary` row.
-SUMMARY_HEADER = ("planner", "plan", "pushes", "pushes simulated", "time (s)", "footprint (cm²)",
-                  "objects on it at the start")
-
-
-def summarize(result: PlanResult) -> PlanSummary:
-    """The :class:`PlanSummary` of one planner result.
-
-    Parameters
-    ----------
-    result
-        A planner's result.
-
-    Returns
-    -------
-    PlanSummary
-    """
-    fp = plan_footprint(result)
-    on = overlapping(result.scenario, result.scenario.initial_state(), fp) if fp is not None else ()
-    return PlanSummary(result.planner, result.success, result.reason, len(result.pushes),
-                       int(result.stats.get("pushes_simulated", 0)), float(result.stats.get("time_s", 0.0)),
-                       None if fp is None else float(fp.area), tuple(on))
 
 
 def comparison_markdown(results: Sequence[PlanResult]) -> str:

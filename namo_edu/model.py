@@ -16,10 +16,9 @@ the file, the field and the problem.
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal
+from typing import Literal
 
 from .polygon import (
     AREA_EPS,
@@ -491,32 +490,3 @@ class PushOutcome:
     blocking: str | None
     moved: tuple[str, ...]
     frames: tuple[Frame, ...] = ()
-
-
-# transitional: remove once every module imports from files
-_MOVED_TO_FILES = frozenset({
-    "SCENARIO_FORMAT", "PUSH_FORMAT", "PLAN_FORMAT", "_Reader", "_kind", "_join", "parse_json_text",
-    "read_text", "scenario_from_dict", "scenario_to_dict", "load_scenario", "save_scenario",
-    "obstacles_to_list", "state_from_polygons", "push_outcome_to_dict", "atomic_path",
-    "write_json_atomic",
-})
-
-if TYPE_CHECKING:  # transitional: remove once every module imports from files
-    import namo_edu.files as _files
-
-    PLAN_FORMAT = _files.PLAN_FORMAT
-    _Reader = _files._Reader
-    _join = _files._join
-    _kind = _files._kind
-    obstacles_to_list = _files.obstacles_to_list
-    parse_json_text = _files.parse_json_text
-    read_text = _files.read_text
-    scenario_from_dict = _files.scenario_from_dict
-    scenario_to_dict = _files.scenario_to_dict
-    write_json_atomic = _files.write_json_atomic
-
-
-def __getattr__(name: str) -> Any:  # transitional: remove once every module imports from files
-    if name in _MOVED_TO_FILES:
-        return getattr(importlib.import_module("namo_edu.files"), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

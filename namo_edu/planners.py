@@ -33,18 +33,9 @@ from numpy.typing import NDArray
 from shapely.geometry.base import BaseGeometry
 
 from .events import DepthRaised, FootprintSampled, PlanFinished, Pruned, ShrinkStep
+from .files import PLAN_FORMAT, obstacles_to_list, write_json_atomic
 from .geometry import CollisionChecker, overlapping, path_ends, straight_path, swept_body
-from .model import (
-    PLAN_FORMAT,
-    NamoError,
-    PathSpec,
-    Pose,
-    Scenario,
-    WorldState,
-    obstacles_to_list,
-    rectangle,
-    write_json_atomic,
-)
+from .model import NamoError, PathSpec, Pose, Scenario, WorldState, rectangle
 from .placement import overlap_maps, sample_placements
 from .push_search import Budget, BudgetExhausted, PlannedPush, PushSearch, SearchSettings, SimulateFn
 from .rrt import (
@@ -817,6 +808,28 @@ def path_footprint(
     """
     poses = list(path) if waypoints else densify(tuple(path), step, angle_step)
     return poses, swept_body(poses, scenario.robot)
+
+
+def plan_footprint(result: PlanResult) -> BaseGeometry | None:
+    """The region a plan cleared: its corridor, or the full-size body along its path.
+
+    Parameters
+    ----------
+    result
+        A planner's result.
+
+    Returns
+    -------
+    shapely geometry or None
+        None for a plan with neither (a failure, or the baseline, which clears nothing).
+    """
+    if result.corridor is not None:
+        c = result.corridor
+        return straight_path(c.center, c.angle, PathSpec(c.length, c.width))
+    if result.robot_path and result.planner == "mincol":
+        waypoints = result.reading.get("footprint") == "waypoints"
+        return path_footprint(result.scenario, result.robot_path, waypoints=waypoints)[1]
+    return None
 
 
 def subgoals_along(

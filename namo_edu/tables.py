@@ -24,7 +24,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from .files import atomic_path
-from .planners import PLANNERS, PlanResult
+from .geometry import overlapping
+from .planners import PLANNERS, PlanResult, plan_footprint
 from .push_search import SearchSettings
 from .readings import Reading, reading_text
 from .runner import _prepare_folder
@@ -549,6 +550,76 @@ def write_report(
 # ---------------------------------------------------------------------------- one room, side by side
 
 
+@dataclass(frozen=True)
+class PlanSummary:
+    """One planner's result on a room, in the numbers the comparison shows.
+
+    Parameters
+    ----------
+    planner
+        ``"rrt"``, ``"straight"`` or ``"mincol"``.
+    success
+        Whether it found a plan.
+    reason
+        Its reason (why it failed, or what kind of plan it is).
+    pushes
+        Pushes in the plan.
+    simulated
+        Pushes the search simulated (its ``pushes_simulated`` statistic).
+    time_s
+        Planner time (s).
+    footprint_area
+        Area (cm²) of the region the plan cleared — its corridor, or the full-size body along
+        its path; None for a failure or the baseline.
+    on_footprint
+        Objects on that region at the start.
+    """
+
+    planner: str
+    success: bool
+    reason: str
+    pushes: int
+    simulated: int
+    time_s: float
+    footprint_area: float | None
+    on_footprint: tuple[str, ...]
+
+    def cells(self) -> tuple[str, ...]:
+        """The row's cells under :data:`SUMMARY_HEADER`, as text.
+
+        Returns
+        -------
+        tuple of str
+        """
+        area = "—" if self.footprint_area is None else f"{self.footprint_area:.1f}"
+        return (self.planner, "yes" if self.success else f"no: {self.reason}", str(self.pushes),
+                str(self.simulated), f"{self.time_s:.1f}", area, ", ".join(self.on_footprint) or "—")
+
+
+#: The columns of a :class:`PlanSummary` row.
+SUMMARY_HEADER = ("planner", "plan", "pushes", "pushes simulated", "time (s)", "footprint (cm²)",
+                  "objects on it at the start")
+
+
+def summarize(result: PlanResult) -> PlanSummary:
+    """The :class:`PlanSummary` of one planner result.
+
+    Parameters
+    ----------
+    result
+        A planner's result.
+
+    Returns
+    -------
+    PlanSummary
+    """
+    fp = plan_footprint(result)
+    on = overlapping(result.scenario, result.scenario.initial_state(), fp) if fp is not None else ()
+    return PlanSummary(result.planner, result.success, result.reason, len(result.pushes),
+                       int(result.stats.get("pushes_simulated", 0)), float(result.stats.get("time_s", 0.0)),
+                       None if fp is None else float(fp.area), tuple(on))
+
+
 def plans_markdown(results: Mapping[str, Sequence[PlanResult]]) -> str:
     """A Markdown table of plans: reading, planner, success, pushes, footprint and its objects.
 
@@ -564,17 +635,7 @@ def plans_markdown(results: Mapping[str, Sequence[PlanResult]]) -> str:
     -------
     str
     """
-    from .geometry import overlapping
-    from .viz import plan_footprint
-
-    lines = ["| reading | planner | plan | pushes | pushes simulated | time (s) | footprint (cm²) "
-             "| objects on it at the start |", "|---|---|---|---:|---:|---:|---:|---|"]
+    lines = ["| reading | " + " | ".join(SUMMARY_HEADER) + " |", "|---|---|---|---:|---:|---:|---:|---|"]
     for name, rs in results.items():
-        for r in rs:
-            fp = plan_footprint(r)
-            on = overlapping(r.scenario, r.scenario.initial_state(), fp) if fp is not None else ()
-            lines.append(
-                f"| {name} | {r.planner} | {'yes' if r.success else 'no: ' + r.reason} | {len(r.pushes)} "
-                f"| {r.stats.get('pushes_simulated', 0)} | {r.stats.get('time_s', 0.0):.1f} "
-                f"| {f'{fp.area:.1f}' if fp is not None else '—'} | {', '.join(on) or '—'} |")
+        lines += [f"| {name} | " + " | ".join(summarize(r).cells()) + " |" for r in rs]
     return "\n".join(lines)

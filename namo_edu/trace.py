@@ -27,13 +27,7 @@ from typing import Any
 import numpy as np
 
 from .events import EVENT_TYPES, Event, Queue, from_record, replay
-from .model import (
-    Frame,
-    NamoError,
-    Point,
-    Pose,
-    Scenario,
-    WorldState,
+from .files import (
     _join,
     _kind,
     _Reader,
@@ -43,6 +37,7 @@ from .model import (
     scenario_to_dict,
     write_json_atomic,
 )
+from .model import Frame, NamoError, Point, Pose, Scenario, WorldState
 
 TRACE_FORMAT = "namo-edu/trace@1"
 

@@ -40,6 +40,7 @@ from typing import TYPE_CHECKING, Any
 
 from .files import atomic_path
 from .model import Frame, Pose, PushOutcome, RobotSpec, Scenario, WorldState
+from .planners import plan_footprint  # re-exported: notebooks draw plans with it
 from .polygon import Point, polygon_centroid, rectangle
 
 if TYPE_CHECKING:
@@ -802,32 +803,6 @@ def world_figure(
         title = scenario.name if outcome is None else f"{scenario.name}: {_summary(outcome)}"
     ax.set_title(title, fontsize=10)
     return fig
-
-
-def plan_footprint(result: PlanResult) -> BaseGeometry | None:
-    """The region a plan cleared: its corridor, or the full-size body along its path.
-
-    Parameters
-    ----------
-    result
-        A planner's result.
-
-    Returns
-    -------
-    shapely geometry or None
-        None for a plan with neither (a failure, or the baseline, which clears nothing).
-    """
-    from .geometry import straight_path
-    from .model import PathSpec
-    from .planners import path_footprint
-
-    if result.corridor is not None:
-        c = result.corridor
-        return straight_path(c.center, c.angle, PathSpec(c.length, c.width))
-    if result.robot_path and result.planner == "mincol":
-        waypoints = result.reading.get("footprint") == "waypoints"
-        return path_footprint(result.scenario, result.robot_path, waypoints=waypoints)[1]
-    return None
 
 
 def draw_plan(result: PlanResult, *, ax: Axes | None = None) -> list[Artist]:

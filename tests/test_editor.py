@@ -16,7 +16,8 @@ from pathlib import Path
 import pytest
 
 from namo_edu import cli
-from namo_edu.model import Obstacle, Pose, load_scenario, rectangle, scenario_to_dict
+from namo_edu.files import load_scenario, scenario_to_dict
+from namo_edu.model import Obstacle, Pose, rectangle
 from namo_edu.scenarios import TEACHING_SCENES, fig3_scene, fig4_scene, paper_room
 from namo_edu.widgets import RRTExplorer, SearchTreeExplorer
 from namo_edu.widgets.editor import (

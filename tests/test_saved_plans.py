@@ -1,6 +1,6 @@
 """The same seed and reading give the same plan as before the redesign (issue #12).
 
-``fixtures/plans_saved.json`` holds plans on the paper rooms (every clutter level, the
+``fixtures/plans/saved.json`` holds plans on the paper rooms (every clutter level, the
 default reading for every planner and the original grid for the push planners), written by
 ``fixtures/save_plans.py`` (the baseline at 18, 49 and 56 % only: see there) from the code
 as it was before the search, the RRT and the
@@ -23,7 +23,7 @@ from namo_edu import readings
 from namo_edu.experiments import clutter_fraction
 from namo_edu.planners import plan, plan_to_dict
 
-SAVED = json.loads((Path(__file__).parent / "fixtures" / "plans_saved.json").read_text())
+SAVED = json.loads((Path(__file__).parent / "fixtures" / "plans" / "saved.json").read_text())
 READINGS = {r.name: r for r in (readings.DEFAULT, readings.ORIGINAL)}
 
 

@@ -8,8 +8,9 @@ from typing import Any
 
 import ipywidgets as W
 
-from ..comparison import SUMMARY_HEADER, effort_markdown, summarize
+from ..comparison import effort_markdown
 from ..planners import PlanResult
+from ..tables import SUMMARY_HEADER, summarize
 from ._base import Explorer, control_layout, static_player_requested, wrapping_row
 from ._player import PLAYER_BUDGET
 from .rrt import RRTExplorer

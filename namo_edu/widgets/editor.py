@@ -33,6 +33,7 @@ import numpy as np
 import shapely
 
 from .. import scenarios as sc
+from ..files import load_scenario, save_scenario
 from ..geometry import polygon, robot_body
 from ..model import (
     NamoError,
@@ -41,12 +42,10 @@ from ..model import (
     Pose,
     Scenario,
     convexity_problem,
-    load_scenario,
     place_points,
     polygon_centroid,
     polygons_overlap,
     rectangle,
-    save_scenario,
 )
 from ..planners import PLANNERS, PlanResult
 from ..planners import plan as run_planner
