@@ -39,6 +39,8 @@ EXPECTED = [
     "07_minimal_collision.ipynb",
     "08_table_one.ipynb",
     "09_reproducing_table_one.ipynb",
+    "10_side_by_side.ipynb",
+    "11_build_a_room.ipynb",
 ]
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
@@ -73,6 +75,18 @@ EXPECT: dict[str, dict[str, Any]] = {
     "09": {"mimes": {"text/markdown", "image/png"},
            "text": [r"\| rrt \|", r"\| straight \|", r"\| mincol \|", r"the package's default reading: ",
                     r"Closest to the paper's Table I: "]},
+    # The browser test (tests/browser/test_editor_voila.py) builds a room in this editor by clicks.
+    "11": {"mimes": {WIDGET_VIEW, "image/png"}, "header": r"^IDBFS depth 0 ·.* step 1/\d+$",
+           "text": [r"RoomEditor\('fig4'\): ✓ no problems: the room can be planned",
+                    r"added o15 at x = 9\.50, y = 4\.00 cm: ✓ no problems: the room can be planned",
+                    r"o15 moved onto o11: ✗ cannot plan: o11 overlaps o15 · Plan disabled: True",
+                    (r"o15 moved to x = 15, y = 5 cm: ✓ no problems: the room can be planned"
+                     r" · Plan disabled: False"),
+                    r"straight: ✓ success · \d+ push(es)? · footprint cleared",
+                    r"step 1: Algorithm 3, line 1: for IDBFS depth d = 0, 1, …, L_max:",
+                    r"… the line moves [1-9]\d* times in \d+ steps",
+                    r"1\. fig4: straight: ✓ success · 2 pushes · footprint cleared · o14 at \d+° \(Level 2\)",
+                    r"3\. o13 moved up to y = 4 cm: ✗ cannot plan: o13 overlaps o14 · Plan disabled: True"]},
 }
 
 
@@ -88,7 +102,7 @@ def _ids(paths: list[Path]) -> list[str]:
     return [p.stem for p in paths]
 
 
-def test_the_nine_notebooks_are_there() -> None:
+def test_the_eleven_notebooks_are_there() -> None:
     assert [p.name for p in NOTEBOOKS] == EXPECTED
     assert set(EXPECT) == {_stem(p) for p in NOTEBOOKS}
 
