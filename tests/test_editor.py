@@ -260,3 +260,16 @@ def test_plan_rrt_opens_the_rrt_explorer() -> None:
     assert not result.success and editor.result_line.value.startswith("rrt: ✗ no plan · 0 pushes")
     assert isinstance(editor.explorer, RRTExplorer)
     assert editor.explorer.header.value.startswith("IDBFS depth 0 · sample 0 · shrink step 0")
+
+
+def test_a_slider_value_sent_back_snapped_to_its_step_is_not_an_edit(editor: RoomEditor) -> None:
+    """In a browser the page returns a value set from Python snapped to the slider's step."""
+    editor.move("o15", x=9.495)
+    editor.plan_options = {"samples": 1, "max_level": 1, "time_limit": 5.0}
+    result = editor.plan()
+    editor.obj_x.value = 9.5  # the page's echo of 9.495 (step 0.01): ignored
+    editor.start_x.value = 1.4999999999999996  # the echo of 1.5
+    assert editor.pose("o15").x == 9.495 and editor.scenario.start.x == 1.5
+    assert editor.result is result and not editor.result_line.value.endswith("(planned before your last edit)")
+    editor.obj_x.value = 9.51  # a step further: the learner moved it
+    assert editor.pose("o15").x == 9.51

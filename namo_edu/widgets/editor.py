@@ -25,6 +25,7 @@ import io
 import math
 import os
 from collections.abc import Callable, Sequence
+from contextlib import ExitStack
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, cast
 
@@ -540,6 +541,7 @@ class RoomEditor:
         self.plan_options = default_plan_options() if plan_options is None else dict(plan_options)
         self._picture = _Picture()
         self._syncing = False
+        self._shown: dict[int, float] = {}  # id(slider) -> the value the editor last showed in it
         self._scenario: Scenario | None = None
         self._items: dict[str, _Item] = {}
         self._selected: str | None = None
@@ -601,7 +603,11 @@ class RoomEditor:
     def _wire(self) -> None:
         """Connect every control to the method it stands for."""
         def on(widget: W.Widget, fn: Callable[[Any], None]) -> None:
-            widget.observe(lambda change: None if self._syncing else fn(change["new"]), names="value")
+            def changed(change: dict[str, Any]) -> None:
+                if not (self._syncing or self._echoed(widget, change["new"])):
+                    fn(change["new"])
+
+            widget.observe(changed, names="value")
 
         self.load_btn.on_click(lambda _: self._guarded(self.file_status, self.load_choice))
         self.scene.observe(lambda _: self._enable_paper_controls(), names="value")
@@ -642,6 +648,28 @@ class RoomEditor:
     def _enable_paper_controls(self) -> None:
         off = self.scene.value != PAPER_ROOM_CHOICE
         self.clutter.disabled = self.room_layout.disabled = self.room_seed.disabled = off
+
+    def _echoed(self, widget: W.Widget, value: Any) -> bool:
+        """Is this slider value the page sending back what the editor showed, not a learner's move?
+
+        In a browser, a value set from Python comes back snapped to the slider's step (12.395
+        returns as 12.4, 2.35 as 2.3500000000000014): taken as an edit, it would nudge the
+        object, or, arriving late, move the object selected since. Within half a step of
+        the value shown, it is ignored.
+        """
+        shown = self._shown.get(id(widget))
+        step = getattr(widget, "step", None)
+        return shown is not None and step is not None and abs(float(value) - shown) <= step / 2 + 1e-9
+
+    def _show(self, slider: W.FloatSlider, value: float) -> None:
+        """Show ``value`` in a slider (while syncing) and remember it (see :meth:`_echoed`)."""
+        slider.value = value
+        self._shown[id(slider)] = float(slider.value)
+
+    @property
+    def _sliders(self) -> tuple[W.FloatSlider, ...]:
+        return (self.obj_x, self.obj_y, self.obj_theta, self.obj_width, self.obj_height,
+                self.start_x, self.start_y, self.start_theta, self.goal_x, self.goal_y, self.goal_theta)
 
     def _guarded(self, line: W.HTML, action: Callable[[], object]) -> None:
         """Run what a button does; bad input (a :class:`NamoError`) is shown in ``line``."""
@@ -735,8 +763,11 @@ class RoomEditor:
         self._items = {o.name: _Item.of(o) for o in scenario.obstacles}
         self._start, self._goal = scenario.start, scenario.goal
         self._selected = next(iter(self._items), None)
-        self._set_ranges(scenario)
-        self._changed(full=True)
+        with ExitStack() as stack:  # each slider's new range and value reach the page in one message
+            for slider in self._sliders:
+                stack.enter_context(slider.hold_sync())
+            self._set_ranges(scenario)
+            self._changed(full=True)
 
     def load_scene(self, name: str, *, clutter: float = 0.43, layout: sc.Layout = "grid",
                    seed: int = 0) -> None:
@@ -1043,12 +1074,15 @@ class RoomEditor:
                 w.disabled = item is None
             if item is not None:
                 self.movable.value = item.movable
-                self.obj_x.value, self.obj_y.value = item.pose.x, item.pose.y
-                self.obj_theta.value = math.degrees(item.pose.theta)
-                self.obj_width.value, self.obj_height.value = item.size
+                width, height = item.size
+                for slider, value in ((self.obj_x, item.pose.x), (self.obj_y, item.pose.y),
+                                      (self.obj_theta, math.degrees(item.pose.theta)),
+                                      (self.obj_width, width), (self.obj_height, height)):
+                    self._show(slider, value)
             for pose, (sx, sy, st) in ((self._start, (self.start_x, self.start_y, self.start_theta)),
                                        (self._goal, (self.goal_x, self.goal_y, self.goal_theta))):
-                sx.value, sy.value, st.value = pose.x, pose.y, math.degrees(pose.theta)
+                for slider, value in ((sx, pose.x), (sy, pose.y), (st, math.degrees(pose.theta))):
+                    self._show(slider, value)
         finally:
             self._syncing = False
 

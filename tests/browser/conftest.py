@@ -9,7 +9,9 @@ The notebook under test is ``notebooks/04_level2_search.ipynb``; ``NAMO_EDU_BROW
 points the fixtures at another notebook (for developing these tests before notebook 04
 exists). Either way it is copied into a temporary directory as ``04_level2_search.ipynb``
 with its stored outputs and widget state stripped, so the browser only ever sees what a fresh
-run produces. The servers run with ``NAMO_EDU_FAST=1`` and ``MPLBACKEND=Agg`` (the kernel
+run produces. A test module that drives another notebook overrides the ``notebook``
+fixture (the notebook's path): it is then served under its own file name. The servers run
+with ``NAMO_EDU_FAST=1`` and ``MPLBACKEND=Agg`` (the kernel
 inherits them); their Jupyter state (config, runtime, settings, workspaces) lives next to
 that directory, never in it and never in the user's home.
 
@@ -150,29 +152,40 @@ def _stop(proc: subprocess.Popen[bytes], log: IO[str]) -> None:
 
 
 @pytest.fixture
-def nb_dir(tmp_path: Path) -> Path:
+def notebook() -> Path:
+    """The notebook under test: notebook 04 (or ``NAMO_EDU_BROWSER_NOTEBOOK``); a module may override it."""
+    return NOTEBOOK
+
+
+def _served_name(notebook: Path) -> str:
+    """The notebook's file name in the served directory (notebook 04's stays fixed, see above)."""
+    return NOTEBOOK_NAME if notebook == NOTEBOOK else notebook.name
+
+
+@pytest.fixture
+def nb_dir(tmp_path: Path, notebook: Path) -> Path:
     """A scratch directory holding a clean copy of the notebook under test (outputs stripped)."""
-    if not NOTEBOOK.is_file():
-        pytest.skip(f"{NOTEBOOK} does not exist yet (set NAMO_EDU_BROWSER_NOTEBOOK to test another notebook)")
+    if not notebook.is_file():
+        pytest.skip(f"{notebook} does not exist yet (set NAMO_EDU_BROWSER_NOTEBOOK to test another notebook)")
     root = tmp_path / "nb"
     root.mkdir()
-    nb = json.loads(NOTEBOOK.read_text(encoding="utf-8"))
+    nb = json.loads(notebook.read_text(encoding="utf-8"))
     for cell in nb.get("cells", []):
         if cell.get("cell_type") == "code":
             cell["outputs"] = []
             cell["execution_count"] = None
     # stored widget state would let JupyterLab draw a dead explorer before anything runs
     nb.get("metadata", {}).pop("widgets", None)
-    (root / NOTEBOOK_NAME).write_text(json.dumps(nb, indent=1, ensure_ascii=False), encoding="utf-8")
+    (root / _served_name(notebook)).write_text(json.dumps(nb, indent=1, ensure_ascii=False), encoding="utf-8")
     return root
 
 
 @pytest.fixture
-def voila_server(nb_dir: Path) -> Iterator[str]:
+def voila_server(nb_dir: Path, notebook: Path) -> Iterator[str]:
     """Base URL of a Voilà server rendering the notebook at ``/`` (executed on page load)."""
     port = _free_port()
     proc, log, log_path = _spawn(
-        [sys.executable, "-m", "voila", NOTEBOOK_NAME, "--no-browser", "--Voila.ip=127.0.0.1",
+        [sys.executable, "-m", "voila", _served_name(notebook), "--no-browser", "--Voila.ip=127.0.0.1",
          f"--port={port}", "--show_tracebacks=True"],
         nb_dir, "voila.log",
     )
