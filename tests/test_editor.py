@@ -270,6 +270,6 @@ def test_a_slider_value_sent_back_snapped_to_its_step_is_not_an_edit(editor: Roo
     editor.obj_x.value = 9.5  # the page's echo of 9.495 (step 0.01): ignored
     editor.start_x.value = 1.4999999999999996  # the echo of 1.5
     assert editor.pose("o15").x == 9.495 and editor.scenario.start.x == 1.5
-    assert editor.result is result and not editor.result_line.value.endswith("(planned before your last edit)")
+    assert editor.result is result and "planned before your last edit" not in editor.result_line.value
     editor.obj_x.value = 9.51  # a step further: the learner moved it
     assert editor.pose("o15").x == 9.51
