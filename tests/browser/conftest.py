@@ -11,9 +11,9 @@ exists). Either way it is copied into a temporary directory as ``04_level2_searc
 with its stored outputs and widget state stripped, so the browser only ever sees what a fresh
 run produces. A test module that drives another notebook overrides the ``notebook``
 fixture (the notebook's path): it is then served under its own file name. The servers run
-with ``NAMO_EDU_FAST=1`` and ``MPLBACKEND=Agg`` (the kernel
-inherits them); their Jupyter state (config, runtime, settings, workspaces) lives next to
-that directory, never in it and never in the user's home.
+with ``NAMO_EDU_FAST=1`` and ``MPLBACKEND=Agg`` (the kernel inherits them); their Jupyter
+state (config, runtime, settings, workspaces) lives next to that directory, never in it and
+never in the user's home.
 
 Server logs: ``<tmp_path>/nb-state/{voila,lab}.log`` (pytest keeps the last three runs'
 tmp dirs; the path is printed when a server fails to start).
