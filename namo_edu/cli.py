@@ -943,7 +943,7 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--jitter", help="amplitude A (x and y) or x,y, fractions of the cell slack "
                     "(default: grid 0.5,0; jittered 0.5)")
     sc.add_argument("--rotation", type=float, default=0.0, help="max random rotation (rad)")
-    sc.add_argument("--scene", choices=("fig3", "fig4"), help="a teaching scene instead")
+    sc.add_argument("--scene", choices=("fig3", "fig4", "level3"), help="a teaching scene instead")
     sc.add_argument("-o", "--output", required=True)
     sc.set_defaults(func=cmd_scenario)
 

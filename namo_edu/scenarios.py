@@ -10,7 +10,9 @@ start/goal rule are readings of the paper (design §1.1).
 
 :func:`fig3_scene` and :func:`fig4_scene` mirror the paper's Figs. 3 and 4: two objects on
 the straight path, each cleared by one Level-1 push; and one object that cannot leave the
-path until a second object has been moved (a Level-2 plan).
+path until a second object has been moved (a Level-2 plan). :func:`level3_scene` goes one
+level deeper: the object that blocks the blocking object must be moved first (a Level-3
+plan).
 """
 
 from __future__ import annotations
@@ -467,5 +469,55 @@ def fig4_scene() -> Scenario:
     return Scenario("fig4", room, obstacles, Pose(1.5, 2.25, up), Pose(17.5, 2.25, up))
 
 
+def level3_scene() -> Scenario:
+    """o21 leaves the path only after o23, then o22, have moved: a Level-3 plan (Sec. IV-B).
+
+    The means-end chain of Fig. 4 (Sec. IV-B), one level deeper:
+
+    * **Level 1.** o21 lies on the straight path and can leave it only upwards (+y), into
+      the column above it, where the tall o22 stands under the fixed lid ``shelf3``: the
+      push stops as soon as o22 meets the lid, and o22 is the blocking object.
+    * **Level 2.** Back at the initial state, o22 must leave the region o21 would sweep.
+      The pusher fits only on its right (the 1.3 cm left by ``shelf2``; on its left the
+      plank o23 is in the way), so o22 can only be pushed left — and its top meets o23,
+      which rests 0.1 cm from ``shelf1``: the push stops at once, and o23 is the blocking
+      object. Searched to Level 2, the room has no plan.
+    * **Level 3.** Back at the initial state again, o23 is pushed up out of the strip o22
+      would sweep to the left. o22 is retried and slides left, out of o21's column
+      (pushed right, it stops at ``shelf2`` after 1.3 cm); o21 is retried and rises off
+      the path.
+
+    The search records the retries at the chain's level, so the plan is three Level-3
+    pushes: o23 at 90°, then o22 at 180°, then o21 at 90° (found at IDBFS depth 3 with the
+    paper's settings); almost every other push leaves the pusher no room. o22 is 4 cm tall,
+    the pusher's width, so the pusher that slides it left passes above o21 and under the
+    lid. The fixed shelves keep every straight path low, through o21 alone, and leave the
+    start and goal bodies free.
+
+    Returns
+    -------
+    Scenario
+        A 19 × 8 cm room with the movable o21, o22 and o23 and the fixed ``shelf1``,
+        ``shelf2`` and ``shelf3``; start and goal face up (+y), 1.5 cm from the side walls.
+
+    Examples
+    --------
+    >>> [(o.name, o.movable) for o in level3_scene().obstacles]  # doctest: +NORMALIZE_WHITESPACE
+    [('o21', True), ('o22', True), ('o23', True),
+     ('shelf1', False), ('shelf2', False), ('shelf3', False)]
+    """
+    room: Room = (0.0, 0.0, 19.0, 8.0)
+    obstacles = (
+        Obstacle("o21", rectangle(Pose(10.0, 2.1, 0.0), 2.5, 2.0)),
+        Obstacle("o22", rectangle(Pose(10.0, 5.2, 0.0), 2.5, 4.0)),
+        Obstacle("o23", rectangle(Pose(6.5, 7.0, 0.0), 4.1, 0.4)),
+        Obstacle("shelf1", ((2.75, 3.2), (4.35, 3.2), (4.35, 7.98), (2.75, 7.98)), movable=False),
+        Obstacle("shelf2", ((12.55, 3.2), (16.25, 3.2), (16.25, 7.98), (12.55, 7.98)), movable=False),
+        Obstacle("shelf3", ((8.75, 7.3), (11.25, 7.3), (11.25, 7.98), (8.75, 7.98)), movable=False),
+    )
+    up = math.pi / 2
+    return Scenario("level3", room, obstacles, Pose(1.5, 2.25, up), Pose(17.5, 2.25, up))
+
+
 #: The teaching scenes by name (``namo-edu scenario --scene``).
-TEACHING_SCENES = {"fig3": fig3_scene, "fig4": fig4_scene}
+TEACHING_SCENES = {"fig3": fig3_scene, "fig4": fig4_scene, "level3": level3_scene}
