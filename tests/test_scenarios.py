@@ -31,7 +31,10 @@ from namo_edu.model import (
     scenario_from_dict,
     scenario_to_dict,
 )
+from namo_edu.planners import PlanResult, plan, plan_to_dict
 from namo_edu.scenarios import GAP, PAPER_CLUTTER, PAPER_ROOM, ZONE, paper_room
+from namo_edu.trace import SearchTrace, TraceNode
+from namo_edu.validate import validate_plan
 
 ROOM_AREA = 19.0 * 38.0  # 722 cm²
 ROBOT_DIAGONAL = math.hypot(4.5, 2.25)  # 5.031 cm: the circle the upright body turns in
@@ -420,9 +423,10 @@ def test_edge_values_are_accepted() -> None:
 # ---------------------------------------------------------------------------- teaching scenes
 
 
-@pytest.mark.parametrize("make", [scenarios.fig3_scene, scenarios.fig4_scene])
-def test_teaching_scene_round_trip_and_validity(make, tmp_path) -> None:  # noqa: ANN001
-    scene = make()
+@pytest.mark.parametrize("name", sorted(scenarios.TEACHING_SCENES))
+def test_teaching_scene_round_trip_and_validity(name: str, tmp_path) -> None:  # noqa: ANN001
+    scene = scenarios.TEACHING_SCENES[name]()
+    assert scene.name == name
     path = tmp_path / f"{scene.name}.json"
     save_scenario(scene, path)
     assert load_scenario(path) == scene
@@ -443,3 +447,107 @@ def test_paper_room_file_round_trip(tmp_path) -> None:  # noqa: ANN001
         scene = room(0.49, 1, layout)
         save_scenario(scene, tmp_path / "room.json")
         assert load_scenario(tmp_path / "room.json") == scene
+
+
+# ---------------------------------------------------------------------------- the Level-3 scene
+
+#: level3_scene's plan, whatever the seed: (object, angle in degrees, level) of each push.
+LEVEL3_CHAIN = [("o23", 90, 3), ("o22", 180, 3), ("o21", 90, 3)]
+
+
+@functools.cache
+def level3_plan(seed: int, max_level: int = 3) -> PlanResult:
+    return plan(scenarios.level3_scene(), "straight", seed, max_level=max_level)
+
+
+def _chain(result: PlanResult) -> list[tuple[str, int, int]]:
+    return [(p.object, round(math.degrees(p.angle)), p.level) for p in result.pushes]
+
+
+def _branch(trace: SearchTrace, node: TraceNode) -> list[TraceNode]:
+    """The tree path from the sub-goal's root down to ``node``, root excluded."""
+    path = [node]
+    while path[-1].parent is not None:
+        path.append(trace.nodes[path[-1].parent])
+    return path[-2::-1]
+
+
+def test_level3_scene_objects_and_free_ends() -> None:
+    scene = scenarios.level3_scene()
+    assert scene.room == (0.0, 0.0, 19.0, 8.0)
+    assert [(o.name, o.movable) for o in scene.obstacles] == [
+        ("o21", True), ("o22", True), ("o23", True),
+        ("shelf1", False), ("shelf2", False), ("shelf3", False),
+    ]
+    up = math.pi / 2
+    assert (scene.start, scene.goal) == (Pose(1.5, 2.25, up), Pose(17.5, 2.25, up))
+    for pose in (scene.start, scene.goal):  # the full-size bodies, not only their centres
+        assert _body_free(scene, pose, scene.robot.length, scene.robot.width)
+    # o21 under o22 under the lid shelf3, 0.1 cm apart: o21 can rise 0.2 cm at most.
+    bounds = {o.name: Polygon(o.vertices).bounds for o in scene.obstacles}
+    assert bounds["o22"][1] - bounds["o21"][3] == pytest.approx(0.1)
+    assert bounds["shelf3"][1] - bounds["o22"][3] == pytest.approx(0.1)
+    # o22 is as tall as the pusher is wide: pushed sideways, the pusher clears o21 and shelf3.
+    assert bounds["o22"][3] - bounds["o22"][1] == pytest.approx(scene.pusher.width)
+
+
+def test_level3_scene_plans_the_chain_o23_then_o22_then_o21() -> None:
+    result = level3_plan(0)
+    assert result.success and result.reason == "footprint cleared"
+    assert _chain(result) == LEVEL3_CHAIN
+    assert result.stats["idbfs_depth"] == 3
+    assert validate_plan(result.scenario, plan_to_dict(result)).ok
+    # The branch of the search tree that found it: blocked by o22 (Level 1), blocked by o23
+    # (Level 2), then o23 moved and the chain unwound, o22 then o21 retried at Level 3.
+    trace = result.trace
+    solved = trace.nodes[-1]
+    branch = [(n.level, n.object, round(math.degrees(n.angle or 0.0)), n.goal, n.result, n.blocking)
+              for n in _branch(trace, solved)]
+    assert branch == [
+        (1, "o21", 90, "o21", "failed", "o22"),
+        (2, "o22", 180, "o21", "failed", "o23"),
+        (3, "o23", 90, "o22", "subgoal", None),
+        (3, "o22", 180, "o21", "subgoal", None),
+        (3, "o21", 90, "o21", "solved", None),
+    ]
+    # Each Level-3 push clears its region (termination rule 2), in the order of the chain.
+    assert [n.status for n in _branch(trace, solved)[2:]] == ["cleared"] * 3
+    assert [round(p.distance, 2) for p in result.pushes] == [0.5, 2.67, 1.83]
+
+
+def test_level3_scene_has_no_plan_within_level_2() -> None:
+    result = level3_plan(0, max_level=2)
+    assert not result.success and result.pushes == ()
+    assert result.reason == "no plan up to IDBFS depth 2 with 20 samples per depth"
+    nodes = [n for n in result.trace.nodes if n.object is not None]
+    assert max(n.level for n in nodes) == 2
+    # Level 2 did find why: o22's only push with room for the pusher is blocked by o23.
+    level2 = {(n.object, round(math.degrees(n.angle or 0.0)), n.status, n.blocking)
+              for n in nodes if n.level == 2 and n.status != "infeasible"}
+    assert level2 == {("o22", 180, "blocked", "o23")}
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_level3_scene_needs_level_3_on_every_seed(seed: int) -> None:
+    assert not level3_plan(seed, max_level=2).success
+    result = level3_plan(seed)
+    assert result.success and _chain(result) == LEVEL3_CHAIN
+    # Every footprint sample the search could push on runs through o21 alone.
+    sampled = [e.data["objects"] for e in result.trace.events if e.kind == "placement"]
+    assert ["o21"] in sampled
+    assert all(objs == ["o21"] or any(o.startswith("shelf") for o in objs) for objs in sampled)
+
+
+def test_the_search_tree_explorer_replays_the_level3_chain() -> None:
+    from namo_edu.widgets import SearchTreeExplorer
+
+    trace = level3_plan(0).trace
+    explorer = SearchTreeExplorer(trace)
+    o23 = next(n for n in trace.nodes if n.object == "o23" and n.result == "subgoal")
+    event = next(k for k, e in enumerate(trace.events) if e.kind == "push" and e.data["node"] == o23.id)
+    explorer.goto(explorer.step_of(event))
+    assert explorer.node == o23
+    assert " · Level 3 · " in explorer.header.value
+    assert ("o21 at 90° blocked by o22 → o22 at 180° blocked by o23 → first move: o23 at 90° "
+            "→ retry o22") in explorer.narration_text(explorer.cursor)
+    assert explorer.render(explorer.cursor).startswith(b"\x89PNG")
