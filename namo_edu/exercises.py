@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
@@ -37,9 +37,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .model import NamoError, Push, PushOutcome, Scenario, WorldState
+from .model import NamoError, Pose, Push, PushOutcome, Scenario, WorldState
 from .physics import push_termination
 from .placement import OverlapMaps, correlate, occupancy_grid, overlap_maps, path_mask
+from .planners import PlanResult, Rules, plan
+from .push_search import PushView, TaskView, level1_step, level2_step, subgoal_test
 from .rrt import shrink_scales
 from .scenarios import fig3_scene, fig4_scene, paper_room
 
@@ -261,34 +263,10 @@ def subgoal_test(before, after):
 '''
 
 
-def subgoal_test(before: Sequence[str], after: Sequence[str]) -> bool:
-    """The sub-goal test of Sec. IV-C: fewer objects overlap the footprint than before.
-
-    Parameters
-    ----------
-    before
-        The objects on the footprint when the sub-goal was set.
-    after
-        The objects on it after the push.
-
-    Returns
-    -------
-    bool
-
-    Examples
-    --------
-    >>> subgoal_test(("o11", "o13"), ("o11",)), subgoal_test(("o13",), ("o12",))
-    (True, False)
-    """
-    return len(after) < len(before)
-
-
 def _subgoal_pairs() -> Iterator[tuple[str, tuple[str, ...], tuple[str, ...]]]:
     """(description, before, after) of every top-level push that cleared its object."""
-    from .planners import plan
-
     for where, scene in _scenes():
-        trace = plan(scene, "straight", 0, samples=3 if _fast() else 20).trace
+        trace = plan(scene, "straight", 0).trace
         roots = {n.id: n for n in trace.nodes if n.parent is None}
         for n in trace.nodes:
             if n.status == "cleared" and n.result in ("solved", "failed") and n.parent is not None:
@@ -357,6 +335,145 @@ def _differ_ladder(a: list[float], b: list[float]) -> str:
     return f"yours has {len(a)} rungs, the reference {len(b)} (the last is 0.0, the point robot)"
 
 
+# ---------------------------------------------------------------------------- Level 1 and Level 2
+
+LEVEL1_STUB = '''\
+def level1_expansion(push):
+    """Level 1 (paper Sec. IV-B): what does one push of the sub-goal object lead to?
+
+    push.status      -- "cleared" (it left the footprint, rule 2), "blocked" (rule 1),
+                        "capped" or "infeasible"
+    push.subgoal_met -- the sub-goal test on the footprint after the push
+    push.blocking    -- the blocking object it met ("o14", "wall") or None
+    push.pushable    -- whether push.blocking is a movable object
+    push.level       -- 1 here; push.depth_limit -- the IDBFS depth (the deepest level allowed)
+    Return "solved" (the sub-goal is solved by this push), ("push", name) (queue the blocking
+    object `name` for Level 2: the search pushes it out of the region this push would sweep),
+    or None (nothing: the search tries the next direction).
+    """
+    raise NotImplementedError
+'''
+
+LEVEL2_STUB = '''\
+def level2_expansion(task, push, sweep):
+    """Level k >= 2 (paper Sec. IV-B, means-end): what does a push of a blocking object lead to?
+
+    task  -- the task pushed: task.object, task.region (the region it must leave), task.start
+             (the state it was pushed from), task.stack (the (object, region) pairs above it in
+             the chain, the one it blocked last), task.level
+    push  -- the push: push.status, push.blocking, push.pushable, push.state (the state after
+             it), push.level, push.depth_limit
+    sweep -- sweep() gives the region task.object would sweep along this push's direction
+    Return ("front", TaskView(object, region, start, stack, level)) to retry a task at the
+    front of the queue, ("back", TaskView(...)) to queue one at the back, or None.
+    (from namo_edu.push_search import TaskView)
+    """
+    raise NotImplementedError
+'''
+
+
+@cache
+def _level_calls() -> tuple[list[tuple[str, PushView, Any]], list[tuple[str, TaskView, PushView, Any, Any]]]:
+    """Every call of the Level 1 and Level 2 rules in the reference's searches of the scenes."""
+    level1: list[tuple[str, PushView, Any]] = []
+    level2: list[tuple[str, TaskView, PushView, Any, Any]] = []
+    for where, scene in _scenes():
+        def rec1(push: PushView, where: str = where) -> Any:
+            level1.append((where, push, out := level1_step(push)))
+            return out
+
+        def rec2(task: TaskView, push: PushView, sweep: Any, where: str = where) -> Any:
+            level2.append((where, task, push, sweep, out := level2_step(task, push, sweep)))
+            return out
+
+        plan(scene, "straight", 0, rules=Rules(level1_expansion=rec1, level2_expansion=rec2))
+    return level1, level2
+
+
+def _push_words(push: PushView) -> str:
+    movable = "" if push.pushable else ", not movable"
+    met = f" (blocking object: {push.blocking}{movable})" if push.blocking else ""
+    return (f"{push.object} pushed at {math.degrees(push.angle):.0f}° ended {push.status}{met}, "
+            f"Level {push.level} of IDBFS depth {push.depth_limit}")
+
+
+def _level1_situations() -> Iterator[PushView]:
+    """Pushes of the sub-goal o13 in every situation the rule must tell apart."""
+    state = fig3_scene().initial_state()
+    for status, blocking, pushable in (("cleared", None, False), ("blocked", "o14", True),
+                                       ("blocked", "wall", False), ("blocked", "shelf1", False),
+                                       ("capped", None, False), ("infeasible", None, False)):
+        for met in (True, False):
+            for level, limit in ((1, 1), (1, 3)):
+                yield PushView("o13", 0.0, status, blocking, pushable, met, level, limit, state)
+
+
+def _level1_cases(fn: Fn) -> Iterator[tuple[str, Any, Any]]:
+    for push in _level1_situations():
+        test = "holds" if push.subgoal_met else "fails"
+        yield f"{_push_words(push)}, the sub-goal test {test}", fn(push), level1_step(push)
+    for where, push, ref in _level_calls()[0]:
+        test = "holds" if push.subgoal_met else "fails"
+        yield f"{where}: {_push_words(push)}, the sub-goal test {test}", fn(push), ref
+
+
+def _level1_words(answer: Any) -> str:
+    if answer == "solved":
+        return "'solved'"
+    if isinstance(answer, tuple) and len(answer) == 2:
+        return f"('push', {answer[1]!r}): {answer[1]} queued for Level 2"
+    return "None (the next direction)" if answer is None else repr(answer)
+
+
+#: The region id the synthetic situations' ``sweep()`` gives (no footprint has it).
+_SWEEP = 99
+
+
+def _level2_situations() -> Iterator[tuple[TaskView, PushView]]:
+    """Pushes of the blocking object o14 (Level 2, blocking o13 on footprint 0) in every
+    situation the rule must tell apart; o14's region is 1, the region o13 would sweep."""
+    before = fig4_scene().initial_state()
+    after = before.replace({1: Pose(12.0, 5.8)})
+    task = TaskView("o14", 1, before, (("o13", 0),), 2)
+    for status, blocking, pushable in (("cleared", None, False), ("blocked", "o15", True),
+                                       ("blocked", "wall", False), ("capped", None, False)):
+        for limit in (2, 3):
+            yield task, PushView("o14", 0.0, status, blocking, pushable, False, 2, limit, after)
+
+
+def _level2_cases(fn: Fn) -> Iterator[tuple[str, Any, Any]]:
+    def sweep() -> int:
+        return _SWEEP
+
+    for task, push in _level2_situations():
+        what = f"{_push_words(push)}, blocking o13 (o14's region: 1, its sweep along 0°: {_SWEEP})"
+        yield what, (task, push, fn(task, push, sweep)), (task, push, level2_step(task, push, sweep))
+    for where, task, push, sweep, ref in _level_calls()[1]:
+        above = f", blocking {task.stack[-1][0]}" if task.stack else ""
+        yield f"{where}: {_push_words(push)}{above}", (task, push, fn(task, push, sweep)), (task, push, ref)
+
+
+def _task_words(task: TaskView, push: PushView, answer: Any) -> str:
+    if answer is None:
+        return "None (nothing queued)"
+    if not (isinstance(answer, tuple) and len(answer) == 2 and isinstance(answer[1], TaskView)):
+        return repr(answer)
+    where, t = answer
+    start = ("the state after the push" if t.start == push.state else
+             "the state before it" if t.start == task.start else "another state")
+    region = (f"{task.object}'s own region" if t.region == task.region else
+              f"{task.stack[-1][0]}'s region" if task.stack and t.region == task.stack[-1][1] else
+              f"region {t.region}")
+    above = ", ".join(o for o, _ in t.stack) or "none"
+    return (f"{t.object} at the {where} of the queue, to leave {region}, from {start}, Level {t.level} "
+            f"(chain above it: {above})")
+
+
+def _differ_task(yours: Any, ref: Any) -> str:
+    task, push, mine = yours
+    return f"yours queues {_task_words(task, push, mine)}; the reference {_task_words(task, push, ref[2])}"
+
+
 # ---------------------------------------------------------------------------- the registry
 
 EXERCISES: dict[str, Exercise] = {e.name: e for e in (
@@ -365,6 +482,12 @@ EXERCISES: dict[str, Exercise] = {e.name: e for e in (
              lambda a, b: a == b, _plain(_describe_outcome)),
     Exercise("overlap_map", "the placement heuristic's overlap map", "Sec. IV-A", "02_placement",
              OVERLAP_MAP_STUB, correlate, _overlap_cases, _same_map, _differ_map),
+    Exercise("level1_expansion", "the Level 1 expansion", "Sec. IV-B", "03_level1_search",
+             LEVEL1_STUB, level1_step, _level1_cases, lambda a, b: a == b,
+             lambda a, b: f"yours gives {_level1_words(a)}, the reference {_level1_words(b)}"),
+    Exercise("level2_expansion", "the Level 2 expansion: blocker region and retry", "Sec. IV-B",
+             "04_level2_search", LEVEL2_STUB, level2_step, _level2_cases, lambda a, b: a[2] == b[2],
+             _differ_task),
     Exercise("subgoal_test", "the sub-goal test", "Sec. IV-C", "05_iterative_deepening",
              SUBGOAL_TEST_STUB, subgoal_test, _subgoal_cases, lambda a, b: a == b, _plain(repr)),
     Exercise("shrink_ladder", "the shrink ladder", "Sec. IV-A", "06_shrinking_rrt",
@@ -495,8 +618,20 @@ def runs(name: str, fn: Fn) -> tuple[Any, Any]:
     if name == "overlap_map":
         scene = fig3_scene()
         return overlap_maps(scene, convolve_fn=fn), overlap_maps(scene)
-    raise ExerciseError("exercises", "name", f"{name!r} has no demonstration run yet")
+    make, planner, options = DEMOS[name]
+    mine = plan(make(), planner, 0, rules=Rules(**{name: fn}), **options)
+    return mine, plan(make(), planner, 0, **options)
 
 
-__all__ = ["EXERCISES", "Exercise", "ExerciseError", "OverlapMaps", "Report", "check", "names",
-           "reference", "runs", "stub", "subgoal_test"]
+#: The demonstration run of each planning exercise: (scene, planner, search settings).
+DEMOS: dict[str, tuple[Callable[[], Scenario], str, dict[str, Any]]] = {
+    "push_termination": (fig4_scene, "straight", {"time_limit": 10.0}),
+    "level1_expansion": (fig3_scene, "straight", {"time_limit": 10.0}),
+    "level2_expansion": (fig4_scene, "straight", {"time_limit": 10.0}),
+    "subgoal_test": (fig3_scene, "straight", {"time_limit": 10.0}),
+    "shrink_ladder": (fig3_scene, "mincol", {"samples": 2, "max_level": 1, "time_limit": 20.0}),
+}
+
+
+__all__ = ["DEMOS", "EXERCISES", "Exercise", "ExerciseError", "OverlapMaps", "PlanResult", "Report", "check",
+           "names", "reference", "runs", "stub"]

@@ -36,8 +36,22 @@ from .events import DepthRaised, FootprintSampled, PlanFinished, Pruned, ShrinkS
 from .files import PLAN_FORMAT, obstacles_to_list, write_json_atomic
 from .geometry import CollisionChecker, overlapping, path_ends, straight_path, swept_body
 from .model import NamoError, PathSpec, Pose, Scenario, WorldState, rectangle
-from .placement import overlap_maps, sample_placements
-from .push_search import Budget, BudgetExhausted, PlannedPush, PushSearch, SearchSettings, SimulateFn
+from .placement import ConvolveFn, correlate, overlap_maps, sample_placements
+from .push_search import (
+    Budget,
+    BudgetExhausted,
+    Level1Fn,
+    Level2Fn,
+    PlannedPush,
+    PushSearch,
+    SearchRules,
+    SearchSettings,
+    SimulateFn,
+    SubgoalFn,
+    level1_step,
+    level2_step,
+    subgoal_test,
+)
 from .rrt import (
     CollisionFn,
     EdgeFn,
@@ -142,7 +156,8 @@ class PlanResult:
 def plan(
     scenario: Scenario, planner: str = "straight", seed: int = 0,
     settings: SearchSettings | None = None, *, physics: PhysicsSettings | None = None,
-    simulate_fn: SimulateFn | None = None, collision_fn: CollisionFn | None = None, **options: Any,
+    simulate_fn: SimulateFn | None = None, collision_fn: CollisionFn | None = None,
+    rules: Rules | None = None, **options: Any,
 ) -> PlanResult:
     """Plan with one of :data:`PLANNERS` (same seed, same plan and trace).
 
@@ -167,6 +182,9 @@ def plan(
         ``collision_fn(q) -> bool`` of the full-size body in the initial state, for the
         ``rrt`` baseline; None: the scenario's collision checker (with its fast edge checks).
         The minimal collision planner shrinks the body, so it builds its own checks per scale.
+    rules
+        The algorithms' rules (:class:`Rules`; the package's if None): an exercise plans
+        with a learner's rule in place of one of them.
     **options
         Fields of :class:`~namo_edu.push_search.SearchSettings` that replace those of
         ``settings``, e.g. ``max_level=1``.
@@ -204,7 +222,7 @@ def plan(
         result = plan_rrt(scenario, seed, settings, physics, collision_fn=collision_fn)
     else:
         push_planner = plan_straight if planner == "straight" else plan_mincol
-        result = push_planner(scenario, seed, settings, physics, simulate_fn=simulate_fn)
+        result = push_planner(scenario, seed, settings, physics, simulate_fn=simulate_fn, rules=rules)
     result.reading = reading_of(settings, physics)
     result.trace.reading = dict(result.reading)
     return result
@@ -238,18 +256,61 @@ def _settings_dict(s: SearchSettings) -> dict[str, Any]:
     return {k: getattr(s, k) for k in s.__dataclass_fields__}
 
 
+@dataclass(frozen=True)
+class Rules:
+    """The rules of the paper's algorithms that an exercise may replace (:mod:`namo_edu.exercises`).
+
+    Every field defaults to the package's own implementation; the field names are the
+    exercises' names.
+
+    Parameters
+    ----------
+    push_termination
+        ``(hit, touched, clear, at_cap) -> status or None``, asked after every simulation
+        step (Sec. IV-B); None: :func:`namo_edu.physics.push_termination`. Used when
+        :func:`plan` builds its own world (no ``simulate_fn``).
+    overlap_map
+        ``(grid, mask) -> map``, the placement heuristic's convolution (Sec. IV-A).
+    subgoal_test
+        ``(before, after) -> bool`` (Sec. IV-C).
+    level1_expansion
+        What a push of the sub-goal object leads to (Sec. IV-B, :func:`~namo_edu.push_search.level1_step`).
+    level2_expansion
+        What a push of a blocking object leads to (Sec. IV-B, :func:`~namo_edu.push_search.level2_step`).
+    shrink_ladder
+        ``(min_area=0.05, factor=0.9) -> side scales``, the shrinking footprint (Sec. IV-A).
+    """
+
+    push_termination: Callable[[bool, bool, bool, bool], str | None] | None = None
+    overlap_map: ConvolveFn = correlate
+    subgoal_test: SubgoalFn = subgoal_test
+    level1_expansion: Level1Fn = level1_step
+    level2_expansion: Level2Fn = level2_step
+    shrink_ladder: Callable[..., list[float]] = shrink_scales
+
+    def search(self) -> SearchRules:
+        """The push search's part of the rules.
+
+        Returns
+        -------
+        SearchRules
+        """
+        return SearchRules(self.subgoal_test, self.level1_expansion, self.level2_expansion)
+
+
 def _push_planning(
     scenario: Scenario, planner: str, seed: int, settings: SearchSettings, physics: PhysicsSettings | None,
-    simulate_fn: SimulateFn | None = None,
+    simulate_fn: SimulateFn | None = None, rules: Rules | None = None,
 ) -> tuple[np.random.Generator, SearchTrace, Budget, PushSearch, WorldState]:
     """What a push planner's run needs: its rng, trace, budget, search (on a live world by default)."""
+    rules = rules or Rules()
     if simulate_fn is None:
         from .physics import World
 
-        simulate_fn = World(scenario, physics).simulate_push
+        simulate_fn = World(scenario, physics, termination_fn=rules.push_termination).simulate_push  # type: ignore[arg-type]
     trace = SearchTrace(scenario.name, planner, scene=scenario)
     budget = Budget(settings.time_limit, settings.max_pushes)
-    search = PushSearch(scenario, simulate_fn, settings, trace, budget)
+    search = PushSearch(scenario, simulate_fn, settings, trace, budget, rules.search())
     start = scenario.initial_state()
     trace.state_id(start)
     return np.random.default_rng(seed), trace, budget, search, start
@@ -373,7 +434,7 @@ def _ending(found: IDBFSResult, settings: SearchSettings, per_depth: str, free: 
 
 def plan_straight(
     scenario: Scenario, seed: int, settings: SearchSettings, physics: PhysicsSettings | None = None,
-    *, simulate_fn: SimulateFn | None = None,
+    *, simulate_fn: SimulateFn | None = None, rules: Rules | None = None,
 ) -> PlanResult:
     """The straight-line push planner (Sec. IV-A, IV-C).
 
@@ -397,6 +458,8 @@ def plan_straight(
         Simulation settings of the default ``simulate_fn``.
     simulate_fn
         ``simulate_fn(state, push, region) -> PushOutcome``; the physics world's if None.
+    rules
+        The algorithms' rules (:class:`Rules`); the package's if None.
 
     Returns
     -------
@@ -406,9 +469,10 @@ def plan_straight(
     given = scenario
     if settings.corridor == "body":  # reading ``corridor`` (design §1.1): as wide as the robot
         scenario = dataclasses.replace(scenario, path=PathSpec(scenario.path.length, scenario.robot.width))
+    rules = rules or Rules()
     rng, trace, budget, search, start = _push_planning(scenario, "straight", seed, settings, physics,
-                                                       simulate_fn)
-    maps = overlap_maps(scenario, start)
+                                                       simulate_fn, rules)
+    maps = overlap_maps(scenario, start, convolve_fn=rules.overlap_map)
     path = scenario.path
 
     def footprints(depth: int) -> Iterator[FootprintSample]:
@@ -583,7 +647,7 @@ def densify(path: tuple[Pose, ...], step: float, angle_step: float) -> list[Pose
 
 def plan_mincol(
     scenario: Scenario, seed: int, settings: SearchSettings, physics: PhysicsSettings | None = None,
-    *, simulate_fn: SimulateFn | None = None,
+    *, simulate_fn: SimulateFn | None = None, rules: Rules | None = None,
 ) -> PlanResult:
     """The minimal collision push planner (Sec. IV-A, IV-C).
 
@@ -610,6 +674,8 @@ def plan_mincol(
         Simulation settings of the default ``simulate_fn``.
     simulate_fn
         ``simulate_fn(state, push, region) -> PushOutcome``; the physics world's if None.
+    rules
+        The algorithms' rules (:class:`Rules`); the package's if None.
 
     Returns
     -------
@@ -617,8 +683,10 @@ def plan_mincol(
         With the ``robot_path`` the shrunk body found and the pushes that clear its
         full-size footprint on success; ``stats["shrink_steps"]`` counts the shrink steps.
     """
+    rules = rules or Rules()
     rng, trace, budget, search, start = _push_planning(scenario, "mincol", seed, settings, physics,
-                                                       simulate_fn)
+                                                       simulate_fn, rules)
+    ladder = rules.shrink_ladder() if settings.shrink else [1.0]
     drawn: list[tuple[list[_Candidate], int]] = []
 
     def footprints(depth: int) -> Iterator[FootprintSample]:
@@ -626,7 +694,8 @@ def plan_mincol(
         # at each later one: the start state is the same, so the same paths (and the push
         # outcomes the search cached for their footprints) stay valid.
         if not drawn:
-            drawn.append(_mincol_candidates(scenario, start, settings, rng, search, trace, budget, depth))
+            drawn.append(_mincol_candidates(scenario, start, settings, rng, search, trace, budget, depth,
+                                            ladder))
         for c in drawn[0][0]:
             sampled = FootprintSampled(
                 c.index, depth, scale=c.shrink.scale, objects=tuple(c.objects), overlap=c.area,
@@ -737,7 +806,7 @@ def endpoints(
 
 def _mincol_candidates(
     scenario: Scenario, start: WorldState, settings: SearchSettings, rng: np.random.Generator,
-    search: PushSearch, trace: SearchTrace, budget: Budget, depth: int,
+    search: PushSearch, trace: SearchTrace, budget: Budget, depth: int, ladder: list[float],
 ) -> tuple[list[_Candidate], int]:
     """Repeated shrinking runs (Sec. IV-A), sorted by how much their footprint overlaps.
 
@@ -745,7 +814,6 @@ def _mincol_candidates(
     from them: the shrunk body's RRT-Connect does not avoid them (design §2.5). Later
     samples start the shrink ladder where the previous one found a path.
     """
-    ladder = shrink_scales() if settings.shrink else [1.0]
     checkers: dict[tuple[str, ...], tuple[Callable[[float], CollisionFn], Callable[[float], EdgeFn]]] = {}
     polys = scenario.polygons(start)
     out: list[_Candidate] = []

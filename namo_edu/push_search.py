@@ -28,6 +28,7 @@ of pymunk. Everything it does is recorded in a :class:`~namo_edu.trace.SearchTra
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import time
 from collections import deque
@@ -57,6 +58,178 @@ from .model import AREA_EPS, NamoError, Point, Push, PushOutcome, Room, Scenario
 from .trace import SearchTrace, TraceNode
 
 SimulateFn = Callable[[WorldState, Push, BaseGeometry | None], PushOutcome]
+
+
+# ---------------------------------------------------------------------------- the means-end rules
+
+
+@dataclass(frozen=True)
+class PushView:
+    """One simulated push, as the means-end rules see it (Sec. IV-B).
+
+    Parameters
+    ----------
+    object
+        The pushed object.
+    angle
+        The push direction (rad).
+    status
+        How the push ended: ``"cleared"`` (it left its region, rule 2), ``"blocked"`` (rule
+        1), ``"capped"`` or ``"infeasible"``.
+    blocking
+        The blocking object it met (an object's name or ``"wall"``), or None.
+    pushable
+        Whether ``blocking`` is a movable object (one Level k + 1 may push).
+    subgoal_met
+        For a push of the sub-goal object: the sub-goal test on the footprint after the
+        push (fewer objects on it than before the sub-goal). False for other pushes.
+    level
+        The level of the task the push belongs to (1 for the sub-goal object).
+    depth_limit
+        The IDBFS depth: the deepest level the search may queue.
+    state
+        The state after the push.
+    """
+
+    object: str
+    angle: float
+    status: str
+    blocking: str | None
+    pushable: bool
+    subgoal_met: bool
+    level: int
+    depth_limit: int
+    state: WorldState
+
+
+@dataclass(frozen=True)
+class TaskView:
+    """A task of the BFS queue, as the means-end rules see and make it (Sec. IV-B).
+
+    Parameters
+    ----------
+    object
+        The object to push out of ``region``.
+    region
+        The region (an interned id, :meth:`PushSearch.region`): the footprint, or the sweep
+        of the object above it in the chain.
+    start
+        The state to push from.
+    stack
+        The means-end chain above it: the (object, region) pairs to retry once ``object``
+        has left its region, the last one first.
+    level
+        Its level: 1 for the sub-goal object, k + 1 for a blocking object met at Level k.
+    """
+
+    object: str
+    region: int
+    start: WorldState
+    stack: tuple[tuple[str, int], ...]
+    level: int
+
+
+#: ``subgoal_test(before, after) -> bool`` (see :func:`subgoal_test`).
+SubgoalFn = Callable[[tuple[str, ...], tuple[str, ...]], bool]
+#: ``level1(push) -> "solved" | ("push", blocking object) | None`` (see :func:`level1_step`).
+Level1Fn = Callable[[PushView], "str | tuple[str, str] | None"]
+#: ``level2(task, push, sweep) -> ("front" | "back", TaskView) | None`` (see :func:`level2_step`).
+Level2Fn = Callable[[TaskView, PushView, Callable[[], int]], "tuple[str, TaskView] | None"]
+
+
+def subgoal_test(before: Sequence[str], after: Sequence[str]) -> bool:
+    """The sub-goal test of Sec. IV-C: fewer objects overlap the footprint than before.
+
+    Parameters
+    ----------
+    before
+        The objects on the footprint when the sub-goal was set.
+    after
+        The objects on it after the push.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> subgoal_test(("o11", "o13"), ("o11",)), subgoal_test(("o13",), ("o12",))
+    (True, False)
+    """
+    return len(after) < len(before)
+
+
+def level1_step(push: PushView) -> str | tuple[str, str] | None:
+    """Level 1 (Sec. IV-B): what a push of the sub-goal object leads to.
+
+    Parameters
+    ----------
+    push
+        The push, with the sub-goal test's verdict (:attr:`PushView.subgoal_met`).
+
+    Returns
+    -------
+    str, tuple or None
+        ``"solved"`` when it left the footprint and the sub-goal test holds;
+        ``("push", b)`` when it met a movable blocking object ``b`` and the IDBFS depth
+        allows Level 2 (the search then queues ``b``, to be pushed out of the region this
+        push would sweep); None otherwise.
+    """
+    if push.status == "cleared" and push.subgoal_met:
+        return "solved"
+    if push.pushable and push.blocking is not None and push.level < push.depth_limit:
+        return ("push", push.blocking)
+    return None
+
+
+def level2_step(task: TaskView, push: PushView, sweep: Callable[[], int]) -> tuple[str, TaskView] | None:
+    """Level k ≥ 2 (Sec. IV-B, means-end): what a push of a blocking object leads to.
+
+    Parameters
+    ----------
+    task
+        The task the push belongs to (its ``stack`` is not empty).
+    push
+        The push.
+    sweep
+        ``sweep()``: the region ``task.object`` would sweep along the push's direction (an
+        interned id; call it only when it is needed).
+
+    Returns
+    -------
+    tuple or None
+        ``("front", retry)`` when the blocking object left its region: the object above it
+        in the chain is retried from the state after the push, at the front of the queue;
+        ``("back", deeper)`` when the push met a movable blocking object and the depth
+        allows Level k + 1: that object, to be pushed out of ``sweep()``, from the same
+        start state, with this task pushed on the chain; None otherwise.
+    """
+    if push.status == "cleared":
+        (up, region), rest = task.stack[-1], task.stack[:-1]
+        return "front", TaskView(up, region, push.state, rest, task.level)
+    if push.pushable and push.blocking is not None and push.level < push.depth_limit:
+        chain = (*task.stack, (task.object, task.region))
+        return "back", TaskView(push.blocking, sweep(), task.start, chain, task.level + 1)
+    return None
+
+
+@dataclass(frozen=True)
+class SearchRules:
+    """The means-end rules of the push search, which an exercise may replace.
+
+    Parameters
+    ----------
+    subgoal_test
+        The sub-goal test (:func:`subgoal_test`).
+    level1
+        What a push of the sub-goal object leads to (:func:`level1_step`).
+    level2
+        What a push of a blocking object leads to (:func:`level2_step`).
+    """
+
+    subgoal_test: SubgoalFn = subgoal_test
+    level1: Level1Fn = level1_step
+    level2: Level2Fn = level2_step
 
 
 class SearchOptionError(NamoError):
@@ -549,10 +722,11 @@ class PushSearch:
 
     def __init__(
         self, scenario: Scenario, simulate_fn: SimulateFn, settings: SearchSettings,
-        trace: SearchTrace, budget: Budget,
+        trace: SearchTrace, budget: Budget, rules: SearchRules | None = None,
     ) -> None:
         self.scenario = scenario
         self.simulate_fn = simulate_fn
+        self.rules = rules or SearchRules()
         self.settings = settings
         self.trace = trace
         self.budget = budget
@@ -786,31 +960,46 @@ class PushSearch:
             out, cached = self._simulate(task.start, task.obj, k, task.region)
             after = self.overlap(out.state, sg.footprint, task.start, out.moved)
             top = not task.stack  # the sub-goal object itself, not a blocking object
-            left = out.status == "cleared"  # termination rule (2): it left its region
-            solved = top and left and self._fewer(sg, after)  # Sec. IV-C: the sub-goal test
-            moved_away = left and not top
-            result = "solved" if solved else "subgoal" if moved_away else "failed"
+            push = PushView(task.obj, angle, out.status, out.blocking, self._pushable(out.blocking),
+                            top and self._fewer(sg, after), task.level, sg.depth_limit, out.state)
+            if top:  # Level 1: solved, or push the blocking object at Level 2 (Sec. IV-B, IV-C)
+                step1 = self.rules.level1(push)
+                solved, step = step1 == "solved", None
+                if isinstance(step1, tuple):
+                    step = ("back", TaskView(step1[1], self._sweep(task, k, angle), task.start,
+                                             ((task.obj, task.region),), task.level + 1))
+            else:  # Level k ≥ 2, means-end: retry the object above, or go one level deeper
+                sweep = functools.partial(self._sweep, task, k, angle)
+                solved, step = False, self.rules.level2(self._view(task), push, sweep)
+            retry = step is not None and step[0] == "front"
+            result = "solved" if solved else "subgoal" if retry else "failed"
             node = self._record_push(sg, task, angle, out, cached, (start_overlap, after), result, queue)
             chain = (*task.chain, PlannedPush(task.obj, angle, out.distance, task.level))
             if solved:
                 self.trace.record(SubgoalSolved(node, sg.target, len(chain)))
                 return SubgoalSolution(chain, out.state)
-            if moved_away:
+            if step is not None and retry:
                 # Sec. IV-B means-end: the blocker is out of the way; retry the object above
                 # it, at the FRONT of the queue (in order): a retry completes a chain.
-                self._queue(queue, task.retry_above(node, out.state, chain), retries)
+                self._queue(queue, self._task(node, step[1], chain), retries)
                 retries += 1
-            elif self._pushable(out.blocking) and task.level < sg.depth_limit:
+            elif step is not None:
                 # Sec. IV-B Level k+1: from the same start state, push the blocking object
                 # out of the region this object would sweep along this direction.
-                sweep = self._sweep(task, k, angle)
-                self._queue(queue, _Task(node, out.blocking, sweep, task.start,
-                                         (*task.stack, (task.obj, task.region)), task.level + 1, task.chain))
+                self._queue(queue, self._task(node, step[1], task.chain))
         return None
 
+    @staticmethod
+    def _view(task: _Task) -> TaskView:
+        return TaskView(task.obj, task.region, task.start, task.stack, task.level)
+
+    @staticmethod
+    def _task(parent: int, view: TaskView, chain: tuple[PlannedPush, ...]) -> _Task:
+        return _Task(parent, view.object, view.region, view.start, view.stack, view.level, chain)
+
     def _fewer(self, sg: _Subgoal, after: tuple[str, ...]) -> bool:
-        """Sec. IV-C, the sub-goal test: fewer objects overlap the footprint than before."""
-        return len(after) < len(sg.before)
+        """Sec. IV-C, the sub-goal test (:attr:`SearchRules.subgoal_test`)."""
+        return self.rules.subgoal_test(sg.before, after)
 
     def _fewer_on_footprint(self, sg: _Subgoal, state: WorldState) -> bool:
         return self._fewer(sg, self.overlap(state, sg.footprint))

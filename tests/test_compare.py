@@ -7,7 +7,7 @@ from explorer_traces import MINCOL_OPTIONS
 
 from namo_edu import comparison, scenarios
 from namo_edu.planners import PlanResult, plan
-from namo_edu.widgets import Compare
+from namo_edu.widgets import Compare, Explorer
 
 
 @pytest.fixture(scope="module")
@@ -69,10 +69,13 @@ def test_compare_steps_every_explorer_together(fig3_results: list[PlanResult]) -
 
 def test_compare_shows_the_static_players(fig3_results: list[PlanResult],
                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    # The players themselves are tested in test_player.py: here, that each one is there, in order.
     monkeypatch.setenv("NAMO_EDU_STATIC_PLAYER", "1")
+    monkeypatch.setattr(Explorer, "player_html",
+                        lambda self, steps=None, max_bytes=None: f'<div class="namo-player">{self.n_steps}</div>')
     data = Compare(fig3_results)._repr_mimebundle_()
     html = (data[0] if isinstance(data, tuple) else data)["text/html"]
-    assert html.count('class="namo-player"') == 3
+    assert html.startswith("<table class='namo-compare'>") and html.count('class="namo-player"') == 3
     assert html.index("<h4>rrt</h4>") < html.index("<h4>straight</h4>") < html.index("<h4>mincol</h4>")
 
 

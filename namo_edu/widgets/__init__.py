@@ -7,7 +7,8 @@
 * :class:`PlacementExplorer` — occupancy grid ⊛ path mask = overlap map (Sec. IV-A);
 * :class:`IDBFSExplorer` — one small tree per IDBFS depth limit (Sec. IV-C);
 * :class:`Compare` — the three planners on one room: a table of their results and their
-  explorers stepped together (Sec. V); :class:`SideBySide` steps any explorers together.
+  explorers stepped together (Sec. V); :class:`SideBySide` steps any explorers together, and
+  :func:`exercise_explorer` a learner's run of an exercise beside the reference's.
 
 and one widget that edits instead of replaying:
 
@@ -26,7 +27,7 @@ the offline player, which a static page shows in place of the live widget.
 """
 
 from ._base import Explorer
-from .compare import Compare, SideBySide
+from .compare import Compare, SideBySide, exercise_explorer
 from .editor import RoomEditor
 from .idbfs import IDBFSExplorer
 from .placement import PlacementExplorer
@@ -34,4 +35,4 @@ from .rrt import RRTExplorer
 from .search_tree import SearchTreeExplorer
 
 __all__ = ["Compare", "Explorer", "IDBFSExplorer", "PlacementExplorer", "RRTExplorer", "RoomEditor",
-           "SearchTreeExplorer", "SideBySide"]
+           "SearchTreeExplorer", "SideBySide", "exercise_explorer"]

@@ -3,16 +3,20 @@
 from __future__ import annotations
 
 import html
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import ipywidgets as W
 
 from ..comparison import effort_markdown
+from ..exercises import reference
+from ..placement import OverlapMaps
 from ..planners import PlanResult
+from ..scenarios import fig3_scene
 from ..tables import SUMMARY_HEADER, summarize
 from ._base import Explorer, control_layout, static_player_requested, wrapping_row
 from ._player import PLAYER_BUDGET
+from .placement import PlacementExplorer
 from .rrt import RRTExplorer
 from .search_tree import SearchTreeExplorer
 
@@ -200,3 +204,56 @@ class Compare(SideBySide):
         str
         """
         return f"{self.table.value}\n{super().players_html()}"
+
+
+def exercise_explorer(name: str, fn: Callable[..., Any]) -> SideBySide:
+    """A learner's rule at work beside the reference: the two runs, stepped together.
+
+    The run is the exercise's demonstration (:func:`namo_edu.exercises.runs`): the same
+    room planned (or, for the overlap map, the same maps computed) once with the learner's
+    function in place of the package's, once with the package's.
+
+    Parameters
+    ----------
+    name
+        An exercise (:func:`namo_edu.exercises.names`).
+    fn
+        The learner's function.
+
+    Returns
+    -------
+    SideBySide
+        "yours" and "reference"; where the learner's function raised, its panel says what.
+    """
+    from ..exercises import runs
+
+    try:
+        mine, ref = runs(name, fn)
+    except NotImplementedError:
+        return _reference_only(name, "not implemented yet")
+    except Exception as exc:  # the learner's code: say what it raised, never a traceback
+        return _reference_only(name, f"your function raised {type(exc).__name__}: {exc}")
+    return SideBySide([_explore(name, mine), _explore(name, ref)], ["yours", "reference"],
+                      [_nothing(mine), _nothing(ref)])
+
+
+def _explore(name: str, run: Any) -> Explorer | None:
+    if isinstance(run, OverlapMaps):
+        return PlacementExplorer(fig3_scene(), maps=run)
+    if name == "shrink_ladder":
+        try:
+            return RRTExplorer(run.trace)
+        except ValueError:
+            return None
+    return explorer_for(run)
+
+
+def _nothing(run: Any) -> str:
+    return f"nothing to step: {run.reason}" if isinstance(run, PlanResult) else "nothing to step"
+
+
+def _reference_only(name: str, note: str) -> SideBySide:
+    from ..exercises import runs
+
+    ref = runs(name, reference(name))[1]
+    return SideBySide([None, _explore(name, ref)], ["yours", "reference"], [note, _nothing(ref)])

@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import narration as nar
 from ..model import Scenario, WorldState
-from ..placement import overlap_maps
+from ..placement import OverlapMaps, overlap_maps
 from ..trace import SearchTrace
 from ..views import figure_png, placement_figure, scene_of
 from ._base import Explorer
@@ -30,6 +30,9 @@ class PlacementExplorer(Explorer):
         The world state (the scenario's initial state by default).
     resolution
         Grid cell size (cm).
+    maps
+        The overlap maps to show, if already computed (e.g. with a learner's convolution,
+        :func:`namo_edu.exercises.runs`); computed from the scenario if None.
 
     Examples
     --------
@@ -41,7 +44,7 @@ class PlacementExplorer(Explorer):
     """
 
     def __init__(self, source: SearchTrace | Scenario, *, state: WorldState | None = None,
-                 resolution: float = 0.2) -> None:
+                 resolution: float = 0.2, maps: OverlapMaps | None = None) -> None:
         if isinstance(source, SearchTrace):
             self.trace: SearchTrace | None = source
             self.scene = scene_of(source)
@@ -49,7 +52,7 @@ class PlacementExplorer(Explorer):
         else:
             self.trace, self.scene, samples = None, source, []
         self.state = state or self.scene.initial_state()
-        self.maps = overlap_maps(self.scene, self.state, resolution=resolution)
+        self.maps = maps if maps is not None else overlap_maps(self.scene, self.state, resolution=resolution)
         if len(self.maps.angles) == 0:
             raise ValueError("scenario: the straight path fits at no angle in this room")
         self.samples: list[dict[str, Any]] = samples
