@@ -71,8 +71,10 @@ def test_compare_shows_the_static_players(fig3_results: list[PlanResult],
                                           monkeypatch: pytest.MonkeyPatch) -> None:
     # The players themselves are tested in test_player.py: here, that each one is there, in order.
     monkeypatch.setenv("NAMO_EDU_STATIC_PLAYER", "1")
-    monkeypatch.setattr(Explorer, "player_html",
-                        lambda self, steps=None, max_bytes=None: f'<div class="namo-player">{self.n_steps}</div>')
+    def player(self: Explorer, steps: object = None, max_bytes: object = None) -> str:
+        return f'<div class="namo-player">{self.n_steps}</div>'
+
+    monkeypatch.setattr(Explorer, "player_html", player)
     data = Compare(fig3_results)._repr_mimebundle_()
     html = (data[0] if isinstance(data, tuple) else data)["text/html"]
     assert html.startswith("<table class='namo-compare'>") and html.count('class="namo-player"') == 3
