@@ -23,8 +23,8 @@ from namo_edu import scenarios
 from namo_edu.files import load_scenario, save_scenario, scenario_from_dict, scenario_to_dict
 from namo_edu.geometry import CollisionChecker, robot_body
 from namo_edu.model import Pose, Scenario, ScenarioError
-from namo_edu.polygon import polygons_overlap
 from namo_edu.planners import PlanResult, plan, plan_to_dict
+from namo_edu.polygon import polygons_overlap
 from namo_edu.scenarios import GAP, PAPER_CLUTTER, PAPER_ROOM, ZONE, paper_room
 from namo_edu.trace import SearchTrace, TraceNode
 from namo_edu.validate import validate_plan
