@@ -39,7 +39,7 @@ ROOT = Path(__file__).resolve().parent.parent
 #: The tests run against each mutant: the algorithm rules first (they fail fastest), then
 #: the fast planner tests. No notebooks, docs or browser.
 TESTS = ("tests/test_algorithm_rules.py", "tests/test_push_search.py", "tests/test_rrt.py",
-         "tests/test_paper_rules.py", "tests/test_search_properties.py")
+         "tests/test_paper_rules.py", "tests/test_search_properties.py", "tests/test_exercises.py")
 #: Slow and not about the rules (a validation sweep over 42 rooms): left out of the runs.
 DESELECT = ("tests/test_push_search.py::test_no_plan_claims_a_success_the_validator_rejects",)
 
@@ -58,13 +58,13 @@ MUTATIONS = (
     Mutation("duplicate prune off", "namo_edu/push_search.py",
              "            expanded.add(key)\n", "            pass  # mutant: expanded.add(key)\n"),
     Mutation("retry to the back of the queue", "namo_edu/push_search.py",
-             "self._queue(queue, task.retry_above(node, out.state, chain), retries)",
-             "self._queue(queue, task.retry_above(node, out.state, chain))"),
+             "self._queue(queue, self._task(node, step[1], chain), retries)",
+             "self._queue(queue, self._task(node, step[1], chain))"),
     Mutation("sub-goal test < becomes <=", "namo_edu/push_search.py",
-             "return len(after) < len(sg.before)", "return len(after) <= len(sg.before)"),
+             "    return len(after) < len(before)\n", "    return len(after) <= len(before)\n"),
     Mutation("blocker region = the footprint, not the sweep", "namo_edu/push_search.py",
-             "                sweep = self._sweep(task, k, angle)\n",
-             "                sweep = sg.footprint\n"),
+             "TaskView(step1[1], self._sweep(task, k, angle), task.start,",
+             "TaskView(step1[1], task.region, task.start,"),
     Mutation("k pushes per object ignored", "namo_edu/push_search.py",
              "if sg.used.get(task.obj, 0) + task.pushes_of_obj() >= sg.k_max:", "if False:"),
     Mutation("RRT-Connect never swaps its trees", "namo_edu/rrt.py",
@@ -77,8 +77,8 @@ MUTATIONS = (
     Mutation("BFS becomes DFS (the queue's back is expanded)", "namo_edu/push_search.py",
              "        return self._tasks.popleft()\n", "        return self._tasks.pop()\n"),
     Mutation("Level 2 pushes from the state after the failed push", "namo_edu/push_search.py",
-             "self._queue(queue, _Task(node, out.blocking, sweep, task.start,",
-             "self._queue(queue, _Task(node, out.blocking, sweep, out.state,"),
+             "TaskView(step1[1], self._sweep(task, k, angle), task.start,",
+             "TaskView(step1[1], self._sweep(task, k, angle), push.state,"),
     Mutation("shrink ladder tried smallest first", "namo_edu/rrt.py",
              "for s in scales if scales is not None else shrink_scales():",
              "for s in (scales if scales is not None else shrink_scales())[::-1]:"),

@@ -43,7 +43,7 @@ from .placement import OverlapMaps, correlate, occupancy_grid, overlap_maps, pat
 from .planners import PlanResult, Rules, plan
 from .push_search import PushView, TaskView, level1_step, level2_step, subgoal_test
 from .rrt import shrink_scales
-from .scenarios import fig3_scene, fig4_scene, paper_room
+from .scenarios import fig3_scene, fig4_scene, level3_scene, paper_room
 
 Fn = Callable[..., Any]
 
@@ -131,11 +131,7 @@ def _plain(describe: Callable[[Any], str]) -> Callable[[Any, Any], str]:
 @cache
 def _scenes() -> tuple[tuple[str, Scenario], ...]:
     """The named scenes every checker runs on: Fig. 3, Fig. 4, the Level 3 scene, paper rooms."""
-    from . import scenarios
-
-    named = [("Fig. 3", fig3_scene()), ("Fig. 4", fig4_scene())]
-    if "level3" in scenarios.TEACHING_SCENES:
-        named.append(("the Level 3 scene", scenarios.TEACHING_SCENES["level3"]()))
+    named = [("Fig. 3", fig3_scene()), ("Fig. 4", fig4_scene()), ("the Level 3 scene", level3_scene())]
     seeds = (1,) if _fast() else (1, 2, 3)
     named += [(f"the 43 % paper room, seed {s}", paper_room(0.43, s)) for s in seeds]
     return tuple(named)
@@ -593,9 +589,11 @@ def runs(name: str, fn: Fn) -> tuple[Any, Any]:
     """The exercise's demonstration run with the learner's function and with the reference.
 
     ``overlap_map``: the overlap maps of Fig. 3 (:class:`~namo_edu.placement.OverlapMaps`);
-    ``push_termination``: a straight-line plan of Fig. 4 whose pushes end by the learner's
-    rule; ``shrink_ladder``: a minimal collision plan of Fig. 3 on the learner's ladder;
-    ``subgoal_test``: a straight-line plan of Fig. 3 with the learner's test.
+    the others plan a scene (:data:`DEMOS`) with the learner's rule in the planner
+    (:class:`~namo_edu.planners.Rules`): ``push_termination``, ``level1_expansion`` a
+    straight-line plan of Fig. 4 (it needs Level 2); ``level2_expansion`` one of the Level 3
+    scene; ``subgoal_test`` one of Fig. 3; ``shrink_ladder`` a small minimal collision plan
+    of Fig. 3.
 
     Parameters
     ----------
@@ -626,8 +624,8 @@ def runs(name: str, fn: Fn) -> tuple[Any, Any]:
 #: The demonstration run of each planning exercise: (scene, planner, search settings).
 DEMOS: dict[str, tuple[Callable[[], Scenario], str, dict[str, Any]]] = {
     "push_termination": (fig4_scene, "straight", {"time_limit": 10.0}),
-    "level1_expansion": (fig3_scene, "straight", {"time_limit": 10.0}),
-    "level2_expansion": (fig4_scene, "straight", {"time_limit": 10.0}),
+    "level1_expansion": (fig4_scene, "straight", {"time_limit": 10.0}),
+    "level2_expansion": (level3_scene, "straight", {"time_limit": 10.0}),
     "subgoal_test": (fig3_scene, "straight", {"time_limit": 10.0}),
     "shrink_ladder": (fig3_scene, "mincol", {"samples": 2, "max_level": 1, "time_limit": 20.0}),
 }

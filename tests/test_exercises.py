@@ -14,6 +14,8 @@ import pytest
 
 from namo_edu import exercises
 from namo_edu.model import NamoError
+from namo_edu.push_search import TaskView
+from namo_edu.widgets import exercise_explorer
 
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
@@ -28,6 +30,19 @@ WRONG: dict[str, tuple[Any, str]] = {
         lambda grid, mask: grid * mask.sum(),
         "✗ overlap_map: Fig. 3, the path at 0° (0.5 cm cells): at cell (row 0, column 0) yours counts 0, "
         "the reference 2"),
+    "level1_expansion": (
+        lambda push: "solved" if push.status == "cleared" else
+        ("push", push.blocking) if push.pushable else None,
+        "✗ level1_expansion: o13 pushed at 0° ended cleared, Level 1 of IDBFS depth 1, the sub-goal test "
+        "fails: yours gives 'solved', the reference None (the next direction)"),
+    "level2_expansion": (
+        lambda task, push, sweep: None if push.status != "cleared" else
+        ("back", TaskView(task.stack[-1][0], task.stack[-1][1], push.state, task.stack[:-1], task.level)),
+        "✗ level2_expansion: o14 pushed at 0° ended cleared, Level 2 of IDBFS depth 2, blocking o13 "
+        "(o14's region: 1, its sweep along 0°: 99): yours queues o13 at the back of the queue, to leave "
+        "o13's region, from the state after the push, Level 2 (chain above it: none); the reference o13 at "
+        "the front of the queue, to leave o13's region, from the state after the push, Level 2 (chain above "
+        "it: none)"),
     "subgoal_test": (
         lambda before, after: before[-1] not in after,
         "✗ subgoal_test: the push took o13 off but pushed o12 onto the footprint (before: o11, o13; "
@@ -102,3 +117,49 @@ def _answer(name: str) -> Any:
 def test_the_notebooks_worked_answer_passes(name: str) -> None:
     report = exercises.check(name, _answer(name))
     assert report.passed, report.message
+
+
+def _level2_blocker_in_its_own_region(task: TaskView, push: Any, sweep: Any) -> Any:
+    """A wrong Level 2 rule: the blocking object must leave the pushed object's region, not its sweep."""
+    if push.status == "cleared":
+        (up, region), rest = task.stack[-1], task.stack[:-1]
+        return "front", TaskView(up, region, push.state, rest, task.level)
+    if push.pushable and push.level < push.depth_limit:
+        chain = (*task.stack, (task.object, task.region))
+        return "back", TaskView(push.blocking, task.region, task.start, chain, task.level + 1)
+    return None
+
+
+def test_the_level2_check_catches_the_wrong_blocker_region() -> None:
+    report = exercises.check("level2_expansion", _level2_blocker_in_its_own_region)
+    assert report.message.endswith(
+        "yours queues o15 at the back of the queue, to leave o14's own region, from the state before it, "
+        "Level 3 (chain above it: o13, o14); the reference o15 at the back of the queue, to leave region 99, "
+        "from the state before it, Level 3 (chain above it: o13, o14)")
+
+
+def test_the_explorer_steps_the_learners_run_beside_the_reference() -> None:
+    # A Level 1 rule that never queues a blocking object: Fig. 4 then has no plan (it needs Level 2).
+    w = exercise_explorer("level1_expansion", lambda push: "solved" if push.status == "cleared" and
+                          push.subgoal_met else None)
+    yours, ref = w.explorers
+    assert yours is not None and ref is not None and w.labels == ["yours", "reference"]
+    assert yours.trace.events[-1].data["success"] is False and ref.trace.events[-1].data["success"] is True
+    w.step_btn.click()
+    assert (yours.cursor, ref.cursor) == (1, 1)
+
+
+def test_the_explorer_shows_the_reference_alone_for_a_stub() -> None:
+    namespace: dict[str, Any] = {}
+    exec(exercises.stub("level2_expansion"), namespace)  # noqa: S102 (the package's own stub)
+    w = exercise_explorer("level2_expansion", namespace["level2_expansion"])
+    assert w.explorers[0] is None and w.explorers[1] is not None
+    assert w.text().splitlines()[0] == "yours: not implemented yet"
+
+
+def test_a_learners_rule_runs_inside_the_planner() -> None:
+    # In the Level 3 scene, o23 must leave the strip o22 would sweep; pushed out of o22's own
+    # region instead, it frees nothing, and the learner's search finds no plan.
+    mine, ref = exercises.runs("level2_expansion", _level2_blocker_in_its_own_region)
+    assert ref.success and [p.object for p in ref.pushes] == ["o23", "o22", "o21"]
+    assert (mine.success, mine.reason) == (False, "no plan up to IDBFS depth 3 with 20 samples per depth")

@@ -92,6 +92,7 @@ def assert_contract_keys(doc: dict[str, Any]) -> None:
 ROUND_TRIP_SCENES: list[Any] = [
     pytest.param(scenarios.fig3_scene, id="fig3"),
     pytest.param(scenarios.fig4_scene, id="fig4"),
+    pytest.param(scenarios.level3_scene, id="level3"),
     *(
         pytest.param(lambda c=c, s=s: scenarios.paper_room(c, s, layout="grid"), id=f"paper_room-c{c}-s{s}")
         for c, s in [(0.18, 0), (0.37, 3), (0.56, 7)]
