@@ -172,6 +172,13 @@ def test_title_prose_and_exercise(path: Path) -> None:
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
+def test_objectives_and_prerequisites_open_every_notebook(path: Path) -> None:
+    first = _read(path).cells[0].source
+    for head in ("**Objectives.**", "**Prerequisites.**"):
+        assert re.search(rf"^{re.escape(head)} \S", first, re.M), f"{path.name}: the first cell has no {head}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
 def test_notebooks_are_thin(path: Path) -> None:
     """No algorithm code in a notebook: no functions or classes, no physics engine of its own.
 
