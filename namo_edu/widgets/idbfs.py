@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from .. import pseudocode as pc
 from ..trace import SearchTrace
-from ..views import figure_png, idbfs_figure, idbfs_rounds, scene_of
+from ..views import figure_png, scene_of
+from ..views.idbfs import idbfs_figure, idbfs_rounds
 from ._base import Explorer
 
 

@@ -10,7 +10,8 @@ from .. import narration as nar
 from ..model import Scenario, WorldState
 from ..placement import OverlapMaps, overlap_maps
 from ..trace import SearchTrace
-from ..views import figure_png, placement_figure, scene_of
+from ..views import figure_png, scene_of
+from ..views.placement import placement_figure
 from ._base import Explorer
 
 

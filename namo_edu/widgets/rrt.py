@@ -6,7 +6,8 @@ from .. import pseudocode as pc
 from ..model import Pose
 from ..planners import subgoals_along
 from ..trace import SearchTrace, TraceEvent
-from ..views import HANDOFF_STEP, figure_png, rrt_figure, scene_of, shrink_step
+from ..views import figure_png, scene_of
+from ..views.rrt import HANDOFF_STEP, rrt_figure, shrink_step
 from ._base import Explorer
 
 

@@ -14,7 +14,8 @@ from .. import pseudocode as pc
 from ..model import Push, PushOutcome, WorldState
 from ..se2 import wrap
 from ..trace import SearchTrace, TraceNode
-from ..views import figure_png, scene_of, search_figure, tree_nodes
+from ..views import figure_png, scene_of
+from ..views.search import search_figure, tree_nodes
 from ._base import LABEL_STYLE, Explorer, control_layout, wrapping_row
 
 SimulateFn = Callable[[WorldState, Push, Any], PushOutcome]
@@ -150,7 +151,7 @@ class SearchTreeExplorer(Explorer):
         -------
         str
         """
-        from ..views import OUTCOME_STYLE
+        from ..views.search import OUTCOME_STYLE
 
         glyph = {"o": "●", "*": "★", "^": "▲", "X": "✖", "x": "×", "s": "■", "D": "◆"}
         items = [f'<span style="color:{colour}">{glyph[marker]}</span> {html.escape(nar.OUTCOMES[key][1])} '
@@ -429,7 +430,8 @@ class SearchTreeExplorer(Explorer):
         """
         import shapely
 
-        from ..views import _figure, region_geometry, step_state
+        from ..views import _figure, region_geometry
+        from ..views.search import step_state
         from ..viz import draw_push, draw_world
 
         ev = self.event_index()
