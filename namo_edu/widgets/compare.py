@@ -9,7 +9,6 @@ from typing import Any
 import ipywidgets as W
 
 from ..comparison import effort_markdown
-from ..exercises import reference
 from ..placement import OverlapMaps
 from ..planners import PlanResult
 from ..scenarios import fig3_scene
@@ -253,7 +252,7 @@ def _nothing(run: Any) -> str:
 
 
 def _reference_only(name: str, note: str) -> SideBySide:
-    from ..exercises import runs
+    from ..exercises import reference, runs  # lazily: exercises imports the physics (pymunk)
 
     ref = runs(name, reference(name))[1]
     return SideBySide([None, _explore(name, ref)], ["yours", "reference"], [note, _nothing(ref)])
