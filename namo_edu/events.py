@@ -29,8 +29,39 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any, NamedTuple, Protocol, cast
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # types only: the trace imports this module, not the other way round
     from .trace import TraceNode
+
+
+@dataclass(frozen=True, slots=True)
+class TraceEvent:
+    """An untyped event: ``kind`` and its plain-data fields.
+
+    A trace file's event of a kind this version does not know reads back as one; a reader
+    may also build one by hand. The search and the planners produce the typed events of
+    :mod:`namo_edu.events`.
+
+    Parameters
+    ----------
+    kind : str
+        See :meth:`namo_edu.trace.SearchTrace.emit`.
+    data : dict
+        Its fields (JSON-able).
+    """
+
+    kind: str
+    data: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def node(self) -> int | None:
+        """The node the event concerns (its ``node`` field), or None."""
+        n = self.data.get("node")
+        return int(n) if n is not None else None
+
+    @property
+    def queue(self) -> Queue:
+        """No queue is known after an untyped event: empty."""
+        return ()
 
 
 class QueuedTask(NamedTuple):
@@ -61,7 +92,7 @@ Stack = tuple[tuple[str, "int | None"], ...]
 class Event(Protocol):
     """What every event offers: its kind, its JSON fields, its node and the queue after it.
 
-    A protocol: the typed events below and :class:`~namo_edu.trace.TraceEvent` have it.
+    A protocol: the typed events below and :class:`TraceEvent` have it.
 
     Attributes
     ----------
@@ -542,7 +573,7 @@ def replay(records: Iterable[tuple[str, Mapping[str, Any]]], nodes: Sequence[Tra
     Replays the BFS queue (Sec. IV-C): a task joins it where the record says (the back, or
     its ``position`` at the front), an expansion takes it out, and a finished sub-goal drops
     what still waits. Records of kinds this version does not know stay
-    :class:`~namo_edu.trace.TraceEvent`.
+    :class:`TraceEvent`.
 
     Parameters
     ----------
@@ -555,8 +586,6 @@ def replay(records: Iterable[tuple[str, Mapping[str, Any]]], nodes: Sequence[Tra
     -------
     list of Event
     """
-    from .trace import TraceEvent
-
     out: list[Event] = []
     queue: list[_Pending] = []
     current: _Pending | None = None

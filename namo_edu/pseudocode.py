@@ -22,7 +22,7 @@ player highlights the same lines.
 
 Examples
 --------
->>> from namo_edu.trace import TraceEvent
+>>> from namo_edu.events import TraceEvent
 >>> push = TraceEvent("push", {"node": 7, "object": "o13", "angle": 0.0, "status": "blocked"})
 >>> event_lines(push)
 {'idbfs': 8, 'push_search': 9}

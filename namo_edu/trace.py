@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from .events import EVENT_TYPES, Event, Queue, from_record, replay
+from .events import EVENT_TYPES, Event, TraceEvent, from_record, replay
 from .files import (
     _join,
     _kind,
@@ -118,37 +118,6 @@ class TraceNode:
     overlap_after: tuple[str, ...]
     cached: bool = False
     frames: tuple[Frame, ...] = ()
-
-
-@dataclass(frozen=True, slots=True)
-class TraceEvent:
-    """An untyped event: ``kind`` and its plain-data fields.
-
-    A trace file's event of a kind this version does not know reads back as one; a reader
-    may also build one by hand. The search and the planners produce the typed events of
-    :mod:`namo_edu.events`.
-
-    Parameters
-    ----------
-    kind : str
-        See :meth:`SearchTrace.emit`.
-    data : dict
-        Its fields (JSON-able).
-    """
-
-    kind: str
-    data: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def node(self) -> int | None:
-        """The node the event concerns (its ``node`` field), or None."""
-        n = self.data.get("node")
-        return int(n) if n is not None else None
-
-    @property
-    def queue(self) -> Queue:
-        """No queue is known after an untyped event: empty."""
-        return ()
 
 
 @dataclass

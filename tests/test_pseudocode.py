@@ -21,10 +21,10 @@ from player_helpers import players
 
 import namo_edu
 from namo_edu import pseudocode as pc
-from namo_edu.events import EVENT_TYPES
+from namo_edu.events import EVENT_TYPES, TraceEvent
 from namo_edu.planners import plan
 from namo_edu.scenarios import fig3_scene
-from namo_edu.trace import SearchTrace, TraceEvent
+from namo_edu.trace import SearchTrace
 from namo_edu.widgets import Explorer, IDBFSExplorer, RRTExplorer, SearchTreeExplorer
 
 PACKAGE = Path(namo_edu.__file__).resolve().parent

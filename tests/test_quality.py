@@ -195,13 +195,26 @@ def _top(path: Path) -> str:
     return rel.parts[0] if len(rel.parts) > 1 else rel.stem
 
 
+def _runtime_nodes(tree: ast.AST) -> Iterator[ast.AST]:
+    """Every node of a module but those under ``if TYPE_CHECKING:`` (imports for type hints)."""
+    todo = [tree]
+    while todo:
+        node = todo.pop()
+        yield node
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.If) and getattr(child.test, "id", None) == "TYPE_CHECKING":
+                todo.extend(child.orelse)
+            else:
+                todo.append(child)
+
+
 def _imports(path: Path) -> set[str]:
     """Every module a file imports (top-level names; ``namo_edu.X`` as ``namo_edu.X``),
     at module level or inside functions."""
     parts = list(path.relative_to(ROOT).with_suffix("").parts)
     package = parts[:-1]
     found: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    for node in _runtime_nodes(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.Import):
             found.update(a.name for a in node.names)
         elif isinstance(node, ast.ImportFrom):
@@ -249,3 +262,23 @@ def test_planning_layer_neither_draws_nor_touches_pymunk() -> None:
            if layer_of.get(_top(p)) == "planning"
            for dep in _imports(p) if dep in PLANNING_FORBIDDEN]
     assert not bad, "\n".join(bad)
+
+
+def test_the_import_graph_has_no_cycle() -> None:
+    """The architecture page draws the modules by their longest chain of imports: a DAG."""
+    graph: dict[str, set[str]] = {}
+    for path in _module_files():
+        mod = _top(path)
+        deps = {d.split(".")[1] for d in _imports(path) if d.startswith("namo_edu.")}
+        graph.setdefault(mod, set()).update(deps - {mod})
+    done: set[str] = set()
+
+    def visit(mod: str, chain: tuple[str, ...]) -> None:
+        assert mod not in chain, f"import cycle: {' -> '.join((*chain, mod))}"
+        if mod not in done:
+            for dep in sorted(graph.get(mod, ())):
+                visit(dep, (*chain, mod))
+            done.add(mod)
+
+    for mod in sorted(graph):
+        visit(mod, ())

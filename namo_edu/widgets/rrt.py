@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from .. import pseudocode as pc
+from ..events import TraceEvent
 from ..model import Pose
 from ..planners import subgoals_along
-from ..trace import SearchTrace, TraceEvent
+from ..trace import SearchTrace
 from ..views import figure_png, scene_of
 from ..views.rrt import HANDOFF_STEP, rrt_figure, shrink_step
 from ._base import Explorer

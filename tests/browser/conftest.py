@@ -201,8 +201,16 @@ def voila_server(nb_dir: Path, notebook: Path) -> Iterator[str]:
 def lab_server(nb_dir: Path) -> Iterator[str]:
     """Base URL of a JupyterLab server (no token, no password) whose root is ``nb_dir``."""
     port = _free_port()
+    # JupyterLab 4 renders only the cells near the viewport ("windowing"), and Run All scrolls
+    # to the running cell: an explorer above it would lose its text. The tests read the whole
+    # notebook, so every cell stays rendered.
+    settings = nb_dir.parent / "lab-user-settings"
+    tracker = settings / "@jupyterlab" / "notebook-extension" / "tracker.jupyterlab-settings"
+    tracker.parent.mkdir(parents=True, exist_ok=True)
+    tracker.write_text(json.dumps({"windowingMode": "none"}), encoding="utf-8")
     proc, log, log_path = _spawn(
         [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root",
+         f"--LabApp.user_settings_dir={settings}",
          "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
          "--IdentityProvider.token=", "--ServerApp.password=", "--ServerApp.disable_check_xsrf=True",
          f"--ServerApp.root_dir={nb_dir}", "--LabApp.news_url=None",

@@ -208,8 +208,12 @@ def test_lab_level2_run_all_and_step(lab_server: str, page: Page) -> None:
     expect(page.get_by_text(re.compile(r"Python 3 \(ipykernel\) \| Idle"))).to_be_visible(timeout=90_000)
     page.get_by_role("menuitem", name="Run", exact=True).click()
     page.get_by_role("menuitem", name=re.compile(r"^Run All Cells")).click()
+    # Run All ends with the exercise's worked answer: once it has printed, nothing runs any more.
+    expect(page.get_by_text(re.compile(r"✓ level2_expansion: your function agrees"))).to_be_visible(
+        timeout=FIRST_WIDGET_TIMEOUT)
 
     box, header, narration = _explorer(page)
+    header.scroll_into_view_if_needed()
     h0, _ = _settle(header, narration)
     k0, n = _step_of(h0)
     assert k0 == 1, f"explorer starts at step {k0}, not 1: {h0!r}"
