@@ -94,16 +94,7 @@ class Event(Protocol):
 
     A protocol: the typed events below and :class:`TraceEvent` have it.
 
-    Attributes
-    ----------
-    kind : str
-        The kind name in the trace file.
-    data : dict
-        The fields written to the trace file.
-    node : int or None
-        The search-tree node the event concerns.
-    queue : tuple of QueuedTask
-        The BFS queue after the event.
+    Its four properties are below.
     """
 
     @property

@@ -13,6 +13,7 @@ the error as its last output, so that each test reports it in its own words.
 
 from __future__ import annotations
 
+import concurrent.futures
 import contextlib
 import os
 import shutil
@@ -25,6 +26,7 @@ ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS_DIR = ROOT / "notebooks"
 CELL_TIMEOUT = 300  # s per cell; a whole notebook takes well under 30 s in fast mode
 ENV = {"NAMO_EDU_FAST": "1", "MPLBACKEND": "Agg", "NAMO_EDU_STATIC_PLAYER": "1"}
+WORKERS = 2  # notebooks executed at once by executed_all
 
 
 def _execute(source: Path, target: Path, workdir: Path) -> None:
@@ -61,22 +63,33 @@ def executed_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def executed(source: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The executed copy of notebook ``source``: executed on the first call of the session."""
     out = executed_dir(tmp_path_factory)
-    target = out / source.name
-    if not target.exists():
-        work = out / f"{source.stem}-tmp"
-        work.mkdir(exist_ok=True)
-        try:
-            _execute(source, target, work)
-        finally:
-            shutil.rmtree(work, ignore_errors=True)
-    return target
+    if not (out / source.name).exists():
+        _execute_into(source, out)
+    return out / source.name
 
 
 def executed_all(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """Every notebook of ``notebooks/`` executed; returns their folder."""
-    for source in sorted(NOTEBOOKS_DIR.glob("*.ipynb")):
-        executed(source, tmp_path_factory)
-    return executed_dir(tmp_path_factory)
+    """Every notebook of ``notebooks/`` executed; returns their folder.
+
+    The ones not executed yet run two at a time, each in its own process (each has its own
+    kernel too): the test process only waits meanwhile, and the machine has two cores.
+    """
+    out = executed_dir(tmp_path_factory)
+    todo = [s for s in sorted(NOTEBOOKS_DIR.glob("*.ipynb")) if not (out / s.name).exists()]
+    with concurrent.futures.ProcessPoolExecutor(max_workers=WORKERS) as pool:
+        jobs = [pool.submit(_execute_into, s, out) for s in todo]
+        for job in jobs:
+            job.result()
+    return out
+
+
+def _execute_into(source: Path, out: Path) -> None:
+    work = out / f"{source.stem}-tmp"
+    work.mkdir(exist_ok=True)
+    try:
+        _execute(source, out / source.name, work)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
 
 
 def read(path: Path) -> Any:

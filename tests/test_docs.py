@@ -295,7 +295,9 @@ def test_tutorial_explorers_are_offline_players_within_budget(built: Path, stem:
 
 
 def test_the_level2_player_holds_every_step(built: Path) -> None:
-    (data,) = players(page(built, "tutorials/04_level2_search.html"))
+    # The notebook's explorer, then the exercise's (the reference run beside the learner's).
+    data, exercise = players(page(built, "tutorials/04_level2_search.html"))
+    assert exercise["steps"][0]["header"].startswith("IDBFS depth 0 · step 1/")
     assert len(data["steps"]) == 198 and data["note"] == ""
     assert data["steps"][0]["header"] == "IDBFS depth 0 · step 1/198"
     assert any(m[2].startswith("Level 2 reached") for m in data["markers"])

@@ -28,11 +28,11 @@ the offline player, which a static page shows in place of the live widget.
 
 from ._base import Explorer
 from .compare import Compare, SideBySide, exercise_explorer
-from .editor import RoomEditor
+from .editor import RoomEditor, RoomProblem
 from .idbfs import IDBFSExplorer
 from .placement import PlacementExplorer
 from .rrt import RRTExplorer
 from .search_tree import SearchTreeExplorer
 
 __all__ = ["Compare", "Explorer", "IDBFSExplorer", "PlacementExplorer", "RRTExplorer", "RoomEditor",
-           "SearchTreeExplorer", "SideBySide", "exercise_explorer"]
+           "RoomProblem", "SearchTreeExplorer", "SideBySide", "exercise_explorer"]
