@@ -390,6 +390,16 @@ def step_info(trace: SearchTrace, step: int) -> StepInfo:
                     node, tuple(queue_items(trace, step)), blocking, chain)
 
 
+def _up_to_root(trace: SearchTrace, node: TraceNode) -> list[TraceNode]:
+    """``node`` and its parents up to its sub-goal root (the root left out), ``node`` first."""
+    path: list[TraceNode] = []
+    n: TraceNode | None = node
+    while n is not None and n.status != "root":
+        path.append(n)
+        n = trace.nodes[n.parent] if n.parent is not None else None
+    return path
+
+
 def means_end_chain(trace: SearchTrace, node: TraceNode) -> str:
     """The means-end reading of a Level ≥ 2 node: goal → blocked by → first move → retry.
 
@@ -406,12 +416,7 @@ def means_end_chain(trace: SearchTrace, node: TraceNode) -> str:
         E.g. ``"goal: clear o13 off the footprint → o13 at 90° blocked by o14 → first
         move: o14 at 0° → retry o13"``.
     """
-    path: list[TraceNode] = []
-    n: TraceNode | None = node
-    while n is not None and n.status != "root":
-        path.append(n)
-        n = trace.nodes[n.parent] if n.parent is not None else None
-    path.reverse()
+    path = _up_to_root(trace, node)[::-1]
     out = [f"goal: clear {node.subgoal} off the footprint"]
     for p in path:
         if p is node:
@@ -570,12 +575,8 @@ def _search_sentence(trace: SearchTrace, ev: Event, step: int) -> str:
 
 def _chain_pushes(trace: SearchTrace, node_id: int) -> str:
     """The pushes from the sub-goal root down to ``node_id``, as "o14 at 0°, then o13 at 90°"."""
-    steps: list[str] = []
-    n: TraceNode | None = trace.nodes[node_id]
-    while n is not None and n.status != "root":
-        if n.result in ("solved", "subgoal"):
-            steps.append(f"{n.object} at {deg(n.angle)}")
-        n = trace.nodes[n.parent] if n.parent is not None else None
+    steps = [f"{n.object} at {deg(n.angle)}" for n in _up_to_root(trace, trace.nodes[node_id])
+             if n.result in ("solved", "subgoal")]
     return ", then ".join(reversed(steps))
 
 

@@ -373,15 +373,8 @@ class SearchSettings:
         ...
         namo_edu.push_search.SearchOptionError: cli: max_level: must be ≥ 0, got -1
         """
-        if self.max_level < 0:
-            raise SearchOptionError(source, "max_level", f"must be ≥ 0, got {self.max_level}")
-        if self.samples < 1:
-            raise SearchOptionError(source, "samples", f"must be ≥ 1, got {self.samples}")
-        if self.directions < 1:
-            raise SearchOptionError(source, "directions", f"must be ≥ 1, got {self.directions}")
-        if self.pushes_per_object is not None and self.pushes_per_object < 1:
-            raise SearchOptionError(source, "pushes_per_object",
-                                    f"must be ≥ 1, got {self.pushes_per_object}")
+        _check_least(self, source, (("max_level", 0), ("samples", 1), ("directions", 1),
+                                    ("pushes_per_object", 1)))
         for name, allowed in READING_VALUES.items():
             if getattr(self, name) not in allowed:
                 raise SearchOptionError(source, name, f"must be one of {', '.join(allowed)}, "
@@ -392,12 +385,17 @@ class SearchSettings:
                 continue
             if not (v > 0 and math.isfinite(v)):
                 raise SearchOptionError(source, name, f"must be positive and finite, got {v!r}")
-        if self.max_pushes < 1:
-            raise SearchOptionError(source, "max_pushes", f"must be ≥ 1, got {self.max_pushes}")
-        if self.rrt_iterations < 1:
-            raise SearchOptionError(source, "rrt_iterations", f"must be ≥ 1, got {self.rrt_iterations}")
-        if self.shortcut < 0:
-            raise SearchOptionError(source, "shortcut", f"must be ≥ 0, got {self.shortcut}")
+        _check_least(self, source, (("max_pushes", 1), ("rrt_iterations", 1), ("shortcut", 0)))
+
+
+def _check_least(settings: SearchSettings, source: str, least: tuple[tuple[str, int], ...]) -> None:
+    """Refuse the first count setting below its least value (``pushes_per_object`` may be None)."""
+    for name, low in least:
+        v = getattr(settings, name)
+        if v is None and name == "pushes_per_object":
+            continue
+        if v < low:
+            raise SearchOptionError(source, name, f"must be ≥ {low}, got {v}")
 
 
 @dataclass(frozen=True, slots=True)

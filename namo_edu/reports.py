@@ -39,7 +39,7 @@ from .planners import PLANNERS
 from .readings import Reading, reading_text
 from .runner import _prepare_folder, load_rows
 from .scenarios import PAPER_CLUTTER
-from .tables import PAPER_NAMES, PAPER_TABLE_I, Summary, _pct, _seed_range, paper_cell, summarise
+from .tables import PAPER_NAMES, PAPER_TABLE_I, Summary, _n_text, _pct, _seed_range, paper_cell, summarise
 from .trials import PAPER_TRIALS, ExperimentError
 
 if TYPE_CHECKING:
@@ -261,8 +261,7 @@ def write_readings_report(
     levels = _levels(results, names)
     planners = _planners(results, names)
     all_rows = [row for n in names for row in results[n]]
-    ns = sorted({s.trials for n in names for s in summarise(results[n])})
-    n_text = str(ns[0]) if len(ns) == 1 else f"{ns[0]}–{ns[-1]}"
+    n_text = _n_text([s for n in names for s in summarise(results[n])])
     covered = max(_distance(results[n], "write_readings_report")[1] for n in names)
     closest = closest_reading(results, readings)
     lines = [
@@ -318,8 +317,7 @@ def summary_table(results: Mapping[str, Sequence[Mapping[str, Any]]], readings: 
     names = [r.name for r in readings]
     levels = _levels(results, names)
     planners = _planners(results, names)
-    ns = sorted({s.trials for n in names for s in summarise(results[n])})
-    n_text = str(ns[0]) if len(ns) == 1 else f"{ns[0]}–{ns[-1]}"
+    n_text = _n_text([s for n in names for s in summarise(results[n])])
     level_text = " · ".join(f"{_pct(c)}" for c in levels)
     lines = [
         f"Successes of {n_text} trial{'' if n_text == '1' else 's'} at {level_text} % clutter (— : not run); "

@@ -296,6 +296,17 @@ def _trials_line(summary: Sequence[Summary]) -> str:
     return n if "–" not in n else f"{n} (not the same everywhere)"
 
 
+def _summary_and_folder(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[str],
+                        caller: str, empty: str) -> tuple[list[Summary], Path]:
+    """The rows' :func:`summarise` (``empty`` raised for none) and the output folder, made ready."""
+    summary = summarise(rows)
+    if not summary:
+        raise ExperimentError(caller, "rows", empty)
+    out = Path(out_dir)
+    _prepare_folder(out)
+    return summary, out
+
+
 def write_table_md(
     rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[str],
     settings: SearchSettings | None = None,
@@ -326,11 +337,7 @@ def write_table_md(
     ExperimentError
         For no rows, rows :func:`summarise` refuses, or a folder that cannot be written.
     """
-    summary = summarise(rows)
-    if not summary:
-        raise ExperimentError("write_table_md", "rows", "no rows to tabulate")
-    out = Path(out_dir)
-    _prepare_folder(out)
+    summary, out = _summary_and_folder(rows, out_dir, "write_table_md", "no rows to tabulate")
     layout = summary[0].layout
     levels = sorted({s.clutter for s in summary} | set(PAPER_CLUTTER))
     cells = {(s.label, s.clutter): s for s in summary}
@@ -473,11 +480,7 @@ def plot_success(rows: Sequence[Mapping[str, Any]], out_dir: str | os.PathLike[s
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    summary = summarise(rows)
-    if not summary:
-        raise ExperimentError("plot_success", "rows", "no rows to plot")
-    out = Path(out_dir)
-    _prepare_folder(out)
+    summary, out = _summary_and_folder(rows, out_dir, "plot_success", "no rows to plot")
     fig = Figure(figsize=(9.0, 4.4), layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
