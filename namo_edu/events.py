@@ -60,7 +60,10 @@ class TraceEvent:
 
     @property
     def queue(self) -> Queue:
-        """No queue is known after an untyped event: empty."""
+        """No queue is known after an untyped event: empty (:attr:`Event.queue`).
+
+        :meta private:
+        """
         return ()
 
 
@@ -94,7 +97,16 @@ class Event(Protocol):
 
     A protocol: the typed events below and :class:`TraceEvent` have it.
 
-    Its four properties are below.
+    Attributes
+    ----------
+    kind : str
+        The kind name in the trace file.
+    data : dict
+        The fields written to the trace file.
+    node : int or None
+        The search-tree node the event concerns.
+    queue : tuple of QueuedTask
+        The BFS queue after the event.
     """
 
     @property
