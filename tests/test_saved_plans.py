@@ -12,6 +12,7 @@ the bound only absorbs a reordered floating-point sum).
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import math
 from pathlib import Path
@@ -20,10 +21,13 @@ from typing import Any
 import pytest
 
 from namo_edu import readings
-from namo_edu.experiments import clutter_fraction
-from namo_edu.planners import plan, plan_to_dict
 
-SAVED = json.loads((Path(__file__).parent / "fixtures" / "plans" / "saved.json").read_text())
+FIXTURES = Path(__file__).parent / "fixtures"
+SAVED = json.loads((FIXTURES / "plans" / "saved.json").read_text())
+_spec = importlib.util.spec_from_file_location("save_plans", FIXTURES / "save_plans.py")
+assert _spec is not None and _spec.loader is not None
+save_plans = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(save_plans)
 READINGS = {r.name: r for r in (readings.DEFAULT, readings.ORIGINAL)}
 
 
@@ -51,15 +55,9 @@ def _same(a: Any, b: Any, where: str) -> str | None:
 
 @pytest.mark.parametrize("saved", SAVED, ids=lambda e: f"{e['reading']}-{e['planner']}-{e['clutter']}")
 def test_the_plan_is_the_one_saved_before_the_redesign(saved: dict[str, Any]) -> None:
-    reading = READINGS[saved["reading"]]
-    scene = reading.room(clutter_fraction(saved["clutter"], "test"), saved["seed"])
-    result = plan(scene, saved["planner"], saved["seed"], reading.search(), physics=reading.physics())
-    doc = plan_to_dict(result)
-    now = {k: doc[k] for k in ("success", "pushes", "robot_path", "final_obstacles")}
-    now["pushes_simulated"] = result.stats.get("pushes_simulated")
-    now["reason"] = result.reason
-    was = {k: saved[k] for k in now}
-    assert _same(now, was, "plan") is None, _same(now, was, "plan")
+    # The same function that wrote the fixture replans the case now.
+    now = save_plans.entry(READINGS[saved["reading"]], saved["planner"], saved["clutter"], saved["seed"])
+    assert _same(now, saved, "plan") is None, _same(now, saved, "plan")
 
 
 def test_the_saved_plans_cover_every_level_and_planner() -> None:
