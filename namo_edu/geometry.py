@@ -207,6 +207,38 @@ def overlap_area(a: BaseGeometry, b: BaseGeometry) -> float:
     return float(a.intersection(b).area)
 
 
+def shares_area(region: BaseGeometry, poly: BaseGeometry) -> bool:
+    """True when ``region`` and ``poly`` share more than :data:`~namo_edu.polygon.AREA_EPS` of area.
+
+    The same answer as ``overlap_area(region, poly) > AREA_EPS``, computed cheaply where
+    it can be: no overlap is built for a ``poly`` disjoint from the region or inside it
+    (both are fast tests on a prepared region); only one that crosses its boundary gets
+    the intersection.
+
+    Parameters
+    ----------
+    region
+        A region, ideally prepared (``shapely.prepare``).
+    poly
+        A polygon, e.g. an object.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> region = shapely.box(0, 0, 4, 4)
+    >>> [shares_area(region, shapely.box(*b)) for b in ((1, 1, 2, 2), (3, 3, 5, 5), (4, 0, 5, 1))]
+    [True, True, False]
+    """
+    if not region.intersects(poly):
+        return False
+    if region.contains(poly):
+        return bool(poly.area > AREA_EPS)
+    return overlap_area(region, poly) > AREA_EPS
+
+
 def overlapping(scenario: Scenario, state: WorldState, region: BaseGeometry) -> tuple[str, ...]:
     """Names of the objects whose overlap with ``region`` exceeds :data:`~namo_edu.polygon.AREA_EPS`.
 
@@ -237,8 +269,7 @@ def overlapping(scenario: Scenario, state: WorldState, region: BaseGeometry) -> 
     shapely.prepare(region)
     out = []
     for obstacle, verts in zip(scenario.obstacles, scenario.polygons(state), strict=True):
-        poly = Polygon(verts)
-        if region.intersects(poly) and overlap_area(region, poly) > AREA_EPS:
+        if shares_area(region, Polygon(verts)):
             out.append(obstacle.name)
     return tuple(out)
 

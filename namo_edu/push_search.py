@@ -36,6 +36,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, TypeGuard
 
+import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
@@ -53,8 +54,8 @@ from .events import (
     TaskQueued,
     TypedEvent,
 )
-from .geometry import push_sweep
-from .model import AREA_EPS, NamoError, Point, Push, PushOutcome, Room, Scenario, WorldState
+from .geometry import push_sweep, shares_area
+from .model import AREA_EPS, NamoError, Point, Pose, Push, PushOutcome, Room, Scenario, WorldState
 from .trace import SearchTrace, TraceNode
 
 SimulateFn = Callable[[WorldState, Push, BaseGeometry | None], PushOutcome]
@@ -566,7 +567,8 @@ class _SearchCache:
     Regions (footprints and Level k + 1 sweeps) are interned by shape, one trace entry
     each; overlaps are cached per (state, region); a push simulated once from a state
     towards a region is replayed from the push cache; a sweep is made once per (region,
-    object, direction, state).
+    object, direction, state); whether an object could leave a region in a direction is
+    decided once per (region, object, pose, direction).
     """
 
     def __init__(self, scenario: Scenario, trace: SearchTrace) -> None:
@@ -577,6 +579,8 @@ class _SearchCache:
         self._overlaps: dict[tuple[WorldState, int], tuple[str, ...]] = {}
         self._pushes: dict[tuple[WorldState, str, int, int], PushOutcome] = {}
         self._sweeps: dict[tuple[int, str, int, int], int] = {}
+        #: :meth:`PushSearch._can_leave` per (region, object, its pose, direction).
+        self.leaves: dict[tuple[int, str, Pose, float], bool] = {}
         self._index = {o.name: i for i, o in enumerate(scenario.obstacles)}
 
     def region(self, geom: BaseGeometry) -> int:
@@ -591,6 +595,10 @@ class _SearchCache:
             tid = self.trace.region_id(_polygons(geom))
             assert tid == rid
         return rid
+
+    def pose(self, state: WorldState, name: str) -> Pose:
+        """The object's pose at ``state``."""
+        return state.poses[self._index[name]]
 
     def polygon(self, state: WorldState, name: str) -> tuple[Point, ...]:
         """The object's polygon at ``state``."""
@@ -615,8 +623,7 @@ class _SearchCache:
             if base is not None and name not in moved:
                 out.append(name)
                 continue
-            poly = shapely.Polygon(self.polygon(state, name))
-            if geom.intersects(poly) and geom.intersection(poly).area > AREA_EPS:
+            if shares_area(geom, shapely.Polygon(self.polygon(state, name))):
                 out.append(name)
         result = tuple(out)
         self._overlaps[key] = result
@@ -828,18 +835,32 @@ class PushSearch:
 
     def _can_leave(self, state: WorldState, obj: str, angle: float, region: int) -> bool:
         """Could the object leave the region along ``angle`` if nothing were in its way?"""
+        key = (region, obj, self._cache.pose(state, obj), angle)
+        known = self._cache.leaves.get(key)
+        if known is None:
+            known = self._cache.leaves[key] = self._leaves(state, obj, angle, region)
+        return known
+
+    def _leaves(self, state: WorldState, obj: str, angle: float, region: int) -> bool:
+        """Is the object, moved along ``angle`` by some sample of its reach, off the region?
+
+        All the samples are tested at once; an intersection is built only for a moved
+        object that crosses the region's boundary, the farthest first.
+        """
         geom = self._cache.regions[region]
-        poly = shapely.Polygon(self._cache.polygon(state, obj))
+        verts = np.asarray(self._cache.polygon(state, obj), dtype=float)
         cap = self.reach(state, obj, angle)
         # Samples 1.25 cm apart (8 over the paper's 10 cm cap); more over a longer reach.
         steps = 8 if self.settings.push_distance is not None else max(8, math.ceil(cap / 1.25))
         ux, uy = math.cos(angle), math.sin(angle)
-        for j in range(1, steps + 1):
-            t = cap * j / steps
-            moved = shapely.affinity.translate(poly, ux * t, uy * t)
-            if not geom.intersects(moved) or geom.intersection(moved).area <= AREA_EPS:
-                return True
-        return False
+        shifts = np.array([(ux * (cap * j / steps), uy * (cap * j / steps)) for j in range(1, steps + 1)])
+        moved = shapely.polygons(verts[None, :, :] + shifts[:, None, :])
+        if not shapely.intersects(geom, moved).all():
+            return True
+        inside = shapely.contains(geom, moved)
+        if (shapely.area(moved[inside]) <= AREA_EPS).any():
+            return True
+        return any(not shares_area(geom, m) for m in moved[~inside][::-1])
 
     # ------------------------------------------------------------------ the search
 

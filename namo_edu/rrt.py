@@ -297,6 +297,23 @@ class UniformSampleFn:
         q: NDArray[np.float64] = self.samples[k].copy()
         return q
 
+    def peek(self, most: int) -> NDArray[np.float64]:
+        """The samples already drawn that the next calls return: up to ``most``, not taken.
+
+        Parameters
+        ----------
+        most
+            How many to look at.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(k, 3)``, ``k ≤ most``, at most the rest of the block; empty when the next
+            call draws a new block.
+        """
+        k = self.drawn % self.block
+        return self.samples[k: k + most] if k else self.samples[:0]
+
 
 def se2_extend_fn(weight: float, step: float, resolution: float) -> ExtendFn:
     """Straight SE(2) edges of ``step`` in the metric, checked at most ``resolution`` apart.
@@ -417,12 +434,16 @@ def plan_path(
                extend_fn or se2_extend_fn(weight, step, resolution))
     if (blocked := run.blocked_end()) is not None:
         return run.result(0, f"the {blocked} pose is in collision")
+    if isinstance(sample_fn, UniformSampleFn) and distance_fn is None and extend_fn is None:
+        run.look = _Lookahead((run.start_tree, run.goal_tree), sample_fn, collision_fn,
+                              weight, step, resolution)
     ta, tb = run.start_tree, run.goal_tree
     for it in range(1, max_iterations + 1):
         if time.perf_counter() - run.t0 > time_limit:
             return run.result(it - 1, f"time limit of {time_limit:g} s reached")
+        known = run.look.extension(it) if run.look is not None else None  # before the draw: it peeks
         q_rand = sample_fn()
-        status, j = run.extend(ta, q_rand)  # EXTEND(T_a, q_rand): one step towards the sample
+        status, j = run.extend(ta, q_rand, known)  # EXTEND(T_a, q_rand): one step towards the sample
         if status != TRAPPED:
             status, k = run.connect(tb, ta.q[j].copy())  # CONNECT(T_b, q_new): until reached or trapped
             if status == REACHED:
@@ -472,6 +493,7 @@ class _Run:
         self.goal_tree = Tree(np.array([goal.x, goal.y, goal.theta], dtype=float))
         self.checks, self.distance_fn, self.extend_fn = checks, distance_fn, extend_fn
         self.events: list[tuple[str, int]] = []
+        self.look: _Lookahead | None = None
 
     def blocked_end(self) -> str | None:
         """``"start"`` or ``"goal"`` if that pose is in collision (the start first), else None."""
@@ -482,10 +504,20 @@ class _Run:
         """0 for the start tree, 1 for the goal tree (the sides of :attr:`RRTResult.events`)."""
         return 0 if tree is self.start_tree else 1
 
-    def extend(self, tree: Tree, q: NDArray[np.float64]) -> tuple[str, int]:
-        """EXTEND: one edge from the node nearest ``q`` towards it, if free."""
-        self.events.append(("extend", self.side(tree)))
-        return self.grow(tree, q, 1)
+    def extend(self, tree: Tree, q: NDArray[np.float64], known: _Known | None = None) -> tuple[str, int]:
+        """EXTEND: one edge from the node nearest ``q`` towards it, if free (``known``: worked out ahead)."""
+        side = self.side(tree)
+        self.events.append(("extend", side))
+        if known is None:
+            return self.grow(tree, q, 1)
+        near, node, hit, poses = known
+        self.checks.count += poses
+        if hit:
+            return TRAPPED, -1
+        j = tree.add(node, near)
+        if self.look is not None:
+            self.look.grown(side, j)
+        return ADVANCED, j
 
     def connect(self, tree: Tree, q: NDArray[np.float64]) -> tuple[str, int]:
         """CONNECT: edges from the node nearest ``q`` towards it, until it is reached or one collides."""
@@ -505,6 +537,8 @@ class _Run:
         j = i
         for e in range(free):
             j = tree.add(s.nodes[e], j)
+        if free and self.look is not None:
+            self.look.grown(self.side(tree), tree.n - free)
         if free == 0:
             return TRAPPED, -1
         if free == len(s.nodes) and s.reaches:
@@ -526,6 +560,93 @@ class _Run:
                          self.checks.count, time.perf_counter() - self.t0, self.events)
 
 
+#: An EXTEND worked out ahead: the nearest node, the new node, whether the edge collides,
+#: and the number of poses checked.
+_Known = tuple[int, NDArray[np.float64], bool, int]
+
+
+class _Lookahead:
+    """EXTENDs worked out ahead, a batch of iterations in one numpy pass (the same search).
+
+    In a cluttered room most EXTENDs are trapped and leave both trees as they were, so the
+    node nearest each of the next samples, the one-step edge towards it and that edge's
+    collision check can be computed for many iterations at once, from samples already drawn.
+    An iteration takes its entry only while it still holds: whenever a tree gains nodes, the
+    entries of that tree's later iterations are compared with the new nodes, and one whose
+    sample lies strictly nearer a new node is dropped and computed in the loop as usual.
+    Every number is computed as the loop computes it, so the trees, the path, the events and
+    the counts are those of one iteration at a time. Only the default SE(2) ``sample_fn``,
+    ``distance_fn`` and ``extend_fn`` are looked ahead; an edge reaching its sample (at most
+    ``step`` away) is left to the loop.
+    """
+
+    def __init__(self, trees: tuple[Tree, Tree], sample_fn: UniformSampleFn, collision_fn: CollisionFn,
+                 weight: float, step: float, resolution: float, size: int = 32) -> None:
+        self.trees, self.sample_fn, self.collision_fn = trees, sample_fn, collision_fn
+        self.weight, self.step, self.size = weight, step, size
+        self.per = max(1, math.ceil(step / resolution - 1e-9))
+        self.local = _local_steps(step, self.per)
+        self.first, self.at = 0, 0
+        self.ok = np.zeros(0, dtype=bool)
+
+    def extension(self, it: int) -> _Known | None:
+        """Iteration ``it``'s EXTEND if it was worked out ahead and still holds, else None."""
+        k = it - self.first
+        if not 0 <= k < len(self.ok):
+            self._fill(it)
+            k = 0
+        self.at = k
+        if k >= len(self.ok) or not self.ok[k]:
+            return None
+        return int(self.near[k]), self.node[k], bool(self.hit[k]), self.per
+
+    def grown(self, side: int, first_new: int) -> None:
+        """Tree ``side`` gained nodes from index ``first_new``: drop the later entries they are nearer."""
+        later = self.at + 1 + np.flatnonzero(self.ok[self.at + 1:] & (self.sides[self.at + 1:] == side))
+        if later.size:
+            self._nearest(side, later, first_new)
+
+    def _nearest(self, side: int, rows: NDArray[np.intp], first: int) -> None:
+        tree = self.trees[side]
+        d = tree.q[first: tree.n][None, :, :] - self.q[rows][:, None, :]  # as se2.squared_distances
+        d[..., 2] = se2.wrap(d[..., 2]) * self.weight
+        flat = d.reshape(-1, 3)
+        d2 = np.einsum("ij,ij->i", flat, flat).reshape(len(rows), -1)
+        j = d2.argmin(axis=1)
+        best = d2[np.arange(len(rows)), j]
+        if first == 0:
+            self.near[rows], self.best[rows] = j, best
+        else:
+            self.ok[rows[best < self.best[rows]]] = False  # a new node is nearer: the loop's turn
+
+    def _fill(self, it: int) -> None:
+        self.first = it
+        self.q = q = self.sample_fn.peek(self.size)
+        n = len(q)
+        self.sides = (np.arange(it, it + n) - 1) % 2
+        self.near, self.best = np.zeros(n, dtype=np.intp), np.zeros(n)
+        self.ok = np.ones(n, dtype=bool)
+        near_q = np.empty((n, 3))
+        for side in (0, 1):
+            rows = np.flatnonzero(self.sides == side)
+            if rows.size:
+                self._nearest(side, rows, 0)
+                near_q[rows] = self.trees[side].q[self.near[rows]]
+        d = q - near_q  # as se2.difference, se2.norm and _stretch's one full step
+        d[:, 2] = se2.wrap(d[:, 2])
+        w = self.weight
+        dist = np.array([math.sqrt(a ** 2 + b ** 2 + (w * c) ** 2) for a, b, c in d.tolist()])
+        self.ok &= dist > self.step + 1e-9
+        poses = near_q[:, None, :] + (self.local[None, :] / dist[:, None])[:, :, None] * d[:, None, :]
+        self.node = near_q + (self.step / dist)[:, None] * d
+        self.node[:, 2] = se2.wrap(self.node[:, 2])
+        self.hit = np.zeros(n, dtype=bool)
+        sel = np.flatnonzero(self.ok)
+        if sel.size:
+            hits = self.collision_fn(poses[sel].reshape(-1, 3))
+            self.hit[sel] = hits.reshape(len(sel), self.per).any(axis=1)
+
+
 def _stretch(
     dist: float, step: float, resolution: float, max_edges: int,
 ) -> tuple[list[float], NDArray[np.float64], int]:
@@ -537,9 +658,7 @@ def _stretch(
     poses of each full edge (pose ``h`` lies on edge ``min(h // per, full edges)``).
     """
     per = max(1, math.ceil(step / resolution - 1e-9))
-    local = _LOCAL.get((step, per))
-    if local is None:
-        local = _LOCAL.setdefault((step, per), step * np.arange(1, per + 1) / per)
+    local = _local_steps(step, per)
     if max_edges == 1 and dist > step + 1e-9:  # EXTEND by one full step: the common case
         return [step / dist], local / dist, per
     full = int(dist / step + 1e-9) if dist > 0 else 0
@@ -560,6 +679,14 @@ def _stretch(
 
 
 _LOCAL: dict[tuple[float, int], NDArray[np.float64]] = {}
+
+
+def _local_steps(step: float, per: int) -> NDArray[np.float64]:
+    """How far along one edge of ``step`` its ``per`` checked poses lie (cached)."""
+    local = _LOCAL.get((step, per))
+    if local is None:
+        local = _LOCAL.setdefault((step, per), step * np.arange(1, per + 1) / per)
+    return local
 
 
 def _first_edge(collision_fn: CollisionFn, poses: NDArray[np.float64], group: int) -> int:

@@ -243,3 +243,40 @@ def test_plan_path_without_bounds_or_sample_fn_is_misuse() -> None:
 
 def test_rrt_wrap_and_interpolate_are_the_se2_ones() -> None:
     assert wrap is se2.wrap and interpolate is se2.interpolate
+
+
+@pytest.mark.parametrize(("clutter", "seed", "scale"), [(0.43, 2, 0.6), (0.43, 0, 0.3), (0.18, 1, 1.0)])
+def test_extends_worked_out_ahead_change_nothing(
+    clutter: float, seed: int, scale: float, monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The lookahead (EXTENDs of many iterations in one pass) gives the very run of one iteration at a time.
+
+    A ``sample_fn`` that is not :class:`UniformSampleFn` itself cannot be looked ahead, so
+    the second run is the plain loop; both trees, the events, the counts and the path agree.
+    """
+    from namo_edu import rrt
+
+    scene = scenarios.paper_room(clutter, seed, layout="grid")
+    ch = CollisionChecker(scene, scene.initial_state(), field_step=0.05)
+    r = scene.robot
+    length, width = r.length * scale, r.width * scale
+    kw = dict(collision_fn=lambda q: ch.collides(q, length, width),
+              edge_fn=lambda q, g: ch.first_hit(q, length, width, g),
+              weight=r.length / 2, max_iterations=1500, time_limit=1e9, shortcut=20)
+    used = []
+    ahead = rrt._Lookahead.extension
+    monkeypatch.setattr(rrt._Lookahead, "extension",
+                        lambda self, it: used.append(it) or ahead(self, it))  # type: ignore[func-returns-value]
+    a = plan_path(scene.start, scene.goal, bounds=scene.room, rng=np.random.default_rng(seed), **kw)  # type: ignore[arg-type]
+    assert len(used) == a.iterations > 0
+    rng = np.random.default_rng(seed)
+    uniform = rrt.UniformSampleFn(scene.room, rng)
+    b = plan_path(scene.start, scene.goal, sample_fn=lambda: uniform(), rng=rng, **kw)  # type: ignore[arg-type]
+    assert len(used) == a.iterations  # the plain loop looked nothing ahead
+    assert (a.success, a.reason, a.iterations, a.collision_checks) == (b.success, b.reason, b.iterations,
+                                                                        b.collision_checks)
+    assert a.events == b.events and a.path == b.path and a.meet == b.meet
+    assert a.success == (scale < 0.5)  # 43 % at 0.3 finds its path; the others run out of iterations
+    for ta, tb in ((a.start_tree, b.start_tree), (a.goal_tree, b.goal_tree)):
+        assert ta.n == tb.n
+        assert np.array_equal(ta.q[: ta.n], tb.q[: tb.n]) and np.array_equal(ta.parent[: ta.n], tb.parent[: tb.n])
