@@ -740,7 +740,8 @@ class ClearanceField:
         self.values = field
         self._flat = field.ravel()
         self._inv = 1.0 / step
-        self._shift = (self.origin[0] / step - 0.5, self.origin[1] / step - 0.5)  # x/step − shift rounds
+        # x/step − shift, truncated, is the nearest node
+        self._shift = np.array([self.origin[0] / step - 0.5, self.origin[1] / step - 0.5])
         self._ny = ny
         self._bodies: dict[tuple[float, float], tuple[NDArray[np.complex128], int, float]] = {}
         self.room = room
@@ -801,22 +802,27 @@ class ClearanceField:
         # Poses whose centre lies beyond the grid's pad go to the exact test; for the rest
         # every body point is on the grid, so node indices need no clipping.
         x0, y0, x1, y1 = self.room
-        on = (q[:, 0] > x0 - 1.0) & (q[:, 0] < x1 + 1.0) & (q[:, 1] > y0 - 1.0) & (q[:, 1] < y1 + 1.0)
-        qo = q if on.all() else q[on]
-        base = (qo[:, 0] * self._inv - self._shift[0]) + 1j * (qo[:, 1] * self._inv - self._shift[1])
-        z = base[:, None] + np.exp(1j * qo[:, 2])[:, None] * pts[None, :]
-        idx = z.real.astype(np.intp)
-        idx *= self._ny
-        idx += z.imag.astype(np.intp)
-        d = self._flat[idx]
-        deep = d.min(axis=1) < -(self.margin + tol)
-        free = d[:, :n_disks].min(axis=1) > radius + self.margin + tol
-        if qo is q:
+        lo, hi = q.min(axis=0), q.max(axis=0)
+        if lo[0] > x0 - 1.0 and lo[1] > y0 - 1.0 and hi[0] < x1 + 1.0 and hi[1] < y1 + 1.0:
+            deep, free = self._settled(q, pts, n_disks, radius + self.margin + tol, tol)
             return deep, np.flatnonzero(~(deep | free))
+        on = (q[:, 0] > x0 - 1.0) & (q[:, 0] < x1 + 1.0) & (q[:, 1] > y0 - 1.0) & (q[:, 1] < y1 + 1.0)
         hit = np.zeros(len(q), dtype=bool)
         rows = np.flatnonzero(on)
+        deep, free = self._settled(q[on], pts, n_disks, radius + self.margin + tol, tol)
         hit[rows] = deep
         return hit, np.sort(np.concatenate([np.flatnonzero(~on), rows[~(deep | free)]]))
+
+    def _settled(self, q: FloatArray, pts: NDArray[np.complex128], n_disks: int, clear: float,
+                 tol: float) -> tuple[BoolArray, BoolArray]:
+        """(deep, free) of poses whose body points all lie on the grid: the field read at each point."""
+        centre = q[:, :2] * self._inv - self._shift  # grid units, (N, 2) → complex (N,)
+        z = centre.view(np.complex128) + np.exp(1j * q[:, 2:3]) * pts[None, :]
+        ij = z.view(np.float64).astype(np.intp)  # node (i, j) of every point, interleaved
+        d = self._flat[ij[:, 0::2] * self._ny + ij[:, 1::2]]
+        deep: BoolArray = d.min(axis=1) < -(self.margin + tol)
+        free: BoolArray = d[:, :n_disks].min(axis=1) > clear
+        return deep, free
 
     def _body_points(self, hl: float, hw: float) -> tuple[NDArray[np.complex128], int, float]:
         """Body-frame points of a rectangle in grid units, as complex numbers: disk centres

@@ -432,6 +432,7 @@ def plan_path(
         sample_fn = UniformSampleFn(bounds, rng)
     run = _Run(start, goal, _Checks(collision_fn, edge_fn), distance_fn or se2_distance_fn(weight),
                extend_fn or se2_extend_fn(weight, step, resolution))
+    run.probe = extend_fn is None  # its first edge is EXTEND's stretch: CONNECT may check that first
     if (blocked := run.blocked_end()) is not None:
         return run.result(0, f"the {blocked} pose is in collision")
     if isinstance(sample_fn, UniformSampleFn) and distance_fn is None and extend_fn is None:
@@ -494,6 +495,7 @@ class _Run:
         self.checks, self.distance_fn, self.extend_fn = checks, distance_fn, extend_fn
         self.events: list[tuple[str, int]] = []
         self.look: _Lookahead | None = None
+        self.probe = False
 
     def blocked_end(self) -> str | None:
         """``"start"`` or ``"goal"`` if that pose is in collision (the start first), else None."""
@@ -531,8 +533,18 @@ class _Run:
         collision; every edge before it gets a node (EXTEND, ``max_edges`` 1, has one edge).
         """
         i = tree.nearest(q, distance_fn=self.distance_fn)
-        s = self.extend_fn(tree.q[i], q, max_edges)
-        hit = self.checks.edges(s.poses, s.per)
+        if max_edges == 0 and self.probe:
+            # CONNECT is mostly trapped at its first edge: that edge (EXTEND's) is checked
+            # alone first, the rest of the stretch only if it is free (the same answer).
+            s = self.extend_fn(tree.q[i], q, 1)
+            hit = self.checks.edges(s.poses, s.per)
+            if hit < 0 and not s.reaches:
+                s = self.extend_fn(tree.q[i], q, 0)
+                rest = self.checks.edges(s.poses[s.per:], s.per)
+                hit = rest + 1 if rest >= 0 else -1
+        else:
+            s = self.extend_fn(tree.q[i], q, max_edges)
+            hit = self.checks.edges(s.poses, s.per)
         free = len(s.nodes) if hit < 0 else min(hit, len(s.nodes) - 1)
         j = i
         for e in range(free):

@@ -249,10 +249,11 @@ def test_rrt_wrap_and_interpolate_are_the_se2_ones() -> None:
 def test_extends_worked_out_ahead_change_nothing(
     clutter: float, seed: int, scale: float, monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    """The lookahead (EXTENDs of many iterations in one pass) gives the very run of one iteration at a time.
+    """EXTENDs worked out ahead and CONNECTs checked first edge first give the very run of the plain loop.
 
-    A ``sample_fn`` that is not :class:`UniformSampleFn` itself cannot be looked ahead, so
-    the second run is the plain loop; both trees, the events, the counts and the path agree.
+    Given an ``extend_fn`` (here the default's own), the planner cannot assume the default's
+    stretches, so the second run is the plain loop: one iteration at a time, every stretch
+    built and checked whole. Both trees, the events, the counts and the path agree.
     """
     from namo_edu import rrt
 
@@ -261,17 +262,16 @@ def test_extends_worked_out_ahead_change_nothing(
     r = scene.robot
     length, width = r.length * scale, r.width * scale
     kw = dict(collision_fn=lambda q: ch.collides(q, length, width),
-              edge_fn=lambda q, g: ch.first_hit(q, length, width, g),
+              edge_fn=lambda q, g: ch.first_hit(q, length, width, g), bounds=scene.room,
               weight=r.length / 2, max_iterations=1500, time_limit=1e9, shortcut=20)
     used = []
     ahead = rrt._Lookahead.extension
     monkeypatch.setattr(rrt._Lookahead, "extension",
                         lambda self, it: used.append(it) or ahead(self, it))  # type: ignore[func-returns-value]
-    a = plan_path(scene.start, scene.goal, bounds=scene.room, rng=np.random.default_rng(seed), **kw)  # type: ignore[arg-type]
+    a = plan_path(scene.start, scene.goal, rng=np.random.default_rng(seed), **kw)  # type: ignore[arg-type]
     assert len(used) == a.iterations > 0
-    rng = np.random.default_rng(seed)
-    uniform = rrt.UniformSampleFn(scene.room, rng)
-    b = plan_path(scene.start, scene.goal, sample_fn=lambda: uniform(), rng=rng, **kw)  # type: ignore[arg-type]
+    b = plan_path(scene.start, scene.goal, rng=np.random.default_rng(seed),
+                  extend_fn=se2_extend_fn(r.length / 2, 1.0, 0.1), **kw)  # type: ignore[arg-type]
     assert len(used) == a.iterations  # the plain loop looked nothing ahead
     assert (a.success, a.reason, a.iterations, a.collision_checks) == (b.success, b.reason, b.iterations,
                                                                         b.collision_checks)
