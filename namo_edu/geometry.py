@@ -628,6 +628,53 @@ class CollisionChecker:
             i, chunk = j, 2 * chunk
         return -1
 
+    def any_hit(self, poses: FloatArray, starts: NDArray[np.intp], length: float, width: float) -> BoolArray:
+        """Runs of poses → True where the rectangle collides at one of the run's poses.
+
+        Run ``k`` is ``poses[starts[k]:starts[k + 1]]`` (the last runs to the end): e.g. the
+        edges of many RRT-Connect tries, checked in one call. The same answer as
+        :meth:`collides` on every pose, any per run; with a clearance field, the poses it
+        cannot settle get the exact test only in runs it does not already know collide.
+
+        Parameters
+        ----------
+        poses
+            ``(N, 3)`` poses, run after run.
+        starts
+            ``(K,)`` increasing indices, the first 0: where each run begins.
+        length, width
+            The rectangle (cm).
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            ``(K,)``.
+
+        Examples
+        --------
+        >>> from namo_edu import scenarios
+        >>> scene = scenarios.fig3_scene()
+        >>> checker = CollisionChecker(scene, scene.initial_state(), field_step=0.05)
+        >>> edges = np.array([[x, 4.0, 0.0] for x in (1.5, 1.6, 5.0, 5.1)])
+        >>> checker.any_hit(edges, np.array([0, 2]), 1.0, 1.0).tolist()  # the second edge runs into o13
+        [False, True]
+        """
+        q = np.asarray(poses, dtype=float).reshape(-1, 3)
+        hl, hw = 0.5 * length, 0.5 * width
+        if self._field_step is None:
+            return np.asarray(np.logical_or.reduceat(self._exact(q, hl, hw), starts))
+        if self._field is None:
+            self._field = ClearanceField(self._polys, self.room, self._field_step)
+        deep, todo = self._field.classify(q, hl, hw, self.tol)
+        hit = np.asarray(np.logical_or.reduceat(deep, starts))
+        if todo.size:
+            run = np.searchsorted(starts, todo, side="right") - 1
+            keep = ~hit[run]
+            todo, run = todo[keep], run[keep]
+            if todo.size:
+                hit[run[self._exact(q[todo], hl, hw)]] = True
+        return hit
+
     def _exact(self, q: FloatArray, hl: float, hw: float) -> BoolArray:
         """The walls and the separating-axis test, for every pose of ``q``."""
         c, s = np.cos(q[:, 2]), np.sin(q[:, 2])

@@ -25,7 +25,7 @@ import os
 import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, cast
+from typing import TYPE_CHECKING, Any, NamedTuple, cast
 
 import numpy as np
 import shapely
@@ -53,6 +53,7 @@ from .push_search import (
     subgoal_test,
 )
 from .rrt import (
+    AnyFn,
     CollisionFn,
     EdgeFn,
     ShrinkAttempt,
@@ -508,10 +509,16 @@ def plan_straight(
 # ---------------------------------------------------------------------------- RRT planners
 
 
-def _collision_fns_for(
-    scenario: Scenario, state: WorldState, ignore: tuple[str, ...] = ()
-) -> tuple[Callable[[float], CollisionFn], Callable[[float], EdgeFn]]:
-    """``scale -> collision_fn`` and ``scale -> edge_fn`` of the body in ``state``, one checker for all."""
+class _BodyChecks(NamedTuple):
+    """``scale -> fn`` factories of one checker: RRT-Connect's three checks of the scaled body."""
+
+    collision_for: Callable[[float], CollisionFn]
+    edge_for: Callable[[float], EdgeFn]
+    any_for: Callable[[float], AnyFn]
+
+
+def _collision_fns_for(scenario: Scenario, state: WorldState, ignore: tuple[str, ...] = ()) -> _BodyChecks:
+    """``scale -> collision_fn``, ``edge_fn`` and ``any_fn`` of the body in ``state``, one checker for all."""
     checker = CollisionChecker(scenario, state, ignore=ignore, field_step=FIELD_STEP)
     r = scenario.robot
 
@@ -521,7 +528,10 @@ def _collision_fns_for(
     def edge_for(s: float) -> EdgeFn:
         return lambda q, group: checker.first_hit(q, r.length * s, r.width * s, group)
 
-    return collision_for, edge_for
+    def any_for(s: float) -> AnyFn:
+        return lambda q, starts: checker.any_hit(q, starts, r.length * s, r.width * s)
+
+    return _BodyChecks(collision_for, edge_for, any_for)
 
 
 def _rrt_kwargs(scenario: Scenario, settings: SearchSettings) -> dict[str, Any]:
@@ -583,9 +593,10 @@ def plan_rrt(
     trace.state_id(start)
     t0 = time.perf_counter()
     edge_fn: EdgeFn | None = None
+    any_fn: AnyFn | None = None
     if collision_fn is None:
-        col_for, edge_for = _collision_fns_for(scenario, start)
-        collision_fn, edge_fn = col_for(1.0), edge_for(1.0)
+        body = _collision_fns_for(scenario, start)
+        collision_fn, edge_fn, any_fn = body.collision_for(1.0), body.edge_for(1.0), body.any_for(1.0)
         checker, r = CollisionChecker(scenario, start), scenario.robot
         dense_fn: CollisionFn = lambda q: checker.collides(q, r.length, r.width)  # noqa: E731
     else:
@@ -602,7 +613,7 @@ def plan_rrt(
     q0, q1 = endpoints(scenario, start, settings, rng)
     res = plan_path(q0, q1, collision_fn=collision_fn, rng=rng,
                     max_iterations=iterations, time_limit=settings.time_limit,
-                    path_fn=dense_free, edge_fn=edge_fn, **_rrt_kwargs(scenario, settings))
+                    path_fn=dense_free, edge_fn=edge_fn, any_fn=any_fn, **_rrt_kwargs(scenario, settings))
     _record_attempts(trace, 0, 0, [ShrinkAttempt(1.0, 1.0, res)])
     reason = res.reason if not res.success else "collision-free path found"
     trace.record(PlanFinished(res.success, reason, 0))
@@ -814,7 +825,7 @@ def _mincol_candidates(
     from them: the shrunk body's RRT-Connect does not avoid them (design §2.5). Later
     samples start the shrink ladder where the previous one found a path.
     """
-    checkers: dict[tuple[str, ...], tuple[Callable[[float], CollisionFn], Callable[[float], EdgeFn]]] = {}
+    checkers: dict[tuple[str, ...], _BodyChecks] = {}
     polys = scenario.polygons(start)
     out: list[_Candidate] = []
     first_rung = shrink_steps = 0
@@ -825,11 +836,12 @@ def _mincol_candidates(
         at_ends = overlapping(scenario, start, ends)
         if at_ends not in checkers:
             checkers[at_ends] = _collision_fns_for(scenario, start, at_ends)
-        for_scale, edge_for = checkers[at_ends]
+        body = checkers[at_ends]
         sh = shrinking_rrt(
-            q0, q1, collision_fn_for=for_scale, edge_fn_for=edge_for, rng=rng,
-            scales=ladder[first_rung:], max_iterations=settings.rrt_iterations,
-            time_limit=settings.rrt_attempt_time, deadline=budget.deadline, **_rrt_kwargs(scenario, settings),
+            q0, q1, collision_fn_for=body.collision_for, edge_fn_for=body.edge_for,
+            any_fn_for=body.any_for, rng=rng, scales=ladder[first_rung:],
+            max_iterations=settings.rrt_iterations, time_limit=settings.rrt_attempt_time,
+            deadline=budget.deadline, **_rrt_kwargs(scenario, settings),
         )
         _record_attempts(trace, i, depth, sh.attempts)
         if not sh.success:

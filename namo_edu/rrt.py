@@ -38,6 +38,10 @@ CollisionFn = Callable[[NDArray[np.float64]], NDArray[np.bool_]]
 #: ``edge_fn(poses, group) -> int``: the first group of ``group`` consecutive poses (an edge)
 #: holding a pose in collision, or −1 (e.g. :meth:`namo_edu.geometry.CollisionChecker.first_hit`).
 EdgeFn = Callable[[NDArray[np.float64], int], int]
+#: ``any_fn(poses (N, 3), starts (K,)) -> (K,)``: True where a run of poses — run ``k`` is
+#: ``poses[starts[k]:starts[k + 1]]`` — holds one in collision (e.g.
+#: :meth:`namo_edu.geometry.CollisionChecker.any_hit`).
+AnyFn = Callable[[NDArray[np.float64], NDArray[np.intp]], NDArray[np.bool_]]
 #: ``distance_fn(nodes (N, 3), q) -> (N,)``: how far each node is from ``q``; only compared.
 DistanceFn = Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]]
 #: ``sample_fn() -> q``: the next random configuration.
@@ -360,6 +364,7 @@ def plan_path(
     weight: float = 1.0, step: float = 1.0, resolution: float = 0.1,
     max_iterations: int = 5000, time_limit: float = 10.0, shortcut: int = 0,
     path_fn: Callable[[NDArray[np.float64]], bool] | None = None, edge_fn: EdgeFn | None = None,
+    any_fn: AnyFn | None = None,
 ) -> RRTResult:
     """RRT-Connect between two poses (Kuffner & LaValle 2000; paper Sec. IV-A).
 
@@ -405,6 +410,11 @@ def plan_path(
         ``collision_fn``; by default it calls ``collision_fn`` on growing chunks of poses
         and stops at the first hit (:func:`first_hit`). A faster one may settle an edge
         without an exact answer for every pose.
+    any_fn
+        The check of many edges at once — EXTENDs worked out ahead, shortcut tries:
+        ``(poses (N, 3), starts (K,)) -> (K,)``, True where the run of poses from
+        ``starts[k]`` to the next start holds a pose in collision. It must agree with
+        ``collision_fn``; by default ``collision_fn`` of every pose.
 
     Returns
     -------
@@ -430,13 +440,13 @@ def plan_path(
         if bounds is None:
             raise ValueError("plan_path needs bounds (for the default sample_fn) or a sample_fn")
         sample_fn = UniformSampleFn(bounds, rng)
-    run = _Run(start, goal, _Checks(collision_fn, edge_fn), distance_fn or se2_distance_fn(weight),
+    run = _Run(start, goal, _Checks(collision_fn, edge_fn, any_fn), distance_fn or se2_distance_fn(weight),
                extend_fn or se2_extend_fn(weight, step, resolution))
     run.probe = extend_fn is None  # its first edge is EXTEND's stretch: CONNECT may check that first
     if (blocked := run.blocked_end()) is not None:
         return run.result(0, f"the {blocked} pose is in collision")
     if isinstance(sample_fn, UniformSampleFn) and distance_fn is None and extend_fn is None:
-        run.look = _Lookahead((run.start_tree, run.goal_tree), sample_fn, collision_fn,
+        run.look = _Lookahead((run.start_tree, run.goal_tree), sample_fn, run.checks.any_fn,
                               weight, step, resolution)
     ta, tb = run.start_tree, run.goal_tree
     for it in range(1, max_iterations + 1):
@@ -450,7 +460,7 @@ def plan_path(
             if status == REACHED:
                 poses = run.joined(ta, j, tb, k)
                 if shortcut:
-                    poses = _shortcut(poses, run.checks.edges, rng, weight, resolution, shortcut)
+                    poses = _shortcut(poses, run.checks, rng, weight, resolution, shortcut)
                 if path_fn is None or path_fn(poses):
                     run.events.append(("met", it))
                     return run.result(it, "path found", poses, ta.q[j])
@@ -465,11 +475,12 @@ REACHED, ADVANCED, TRAPPED = "reached", "advanced", "trapped"
 
 
 class _Checks:
-    """``collision_fn`` and the edge check, counting the poses they are asked about."""
+    """``collision_fn``, the edge check and the check of many edges; counting the poses asked about."""
 
-    def __init__(self, collision_fn: CollisionFn, edge_fn: EdgeFn | None) -> None:
+    def __init__(self, collision_fn: CollisionFn, edge_fn: EdgeFn | None, any_fn: AnyFn | None) -> None:
         self.collision_fn = collision_fn
         self.edge_fn: EdgeFn = edge_fn or (lambda poses, group: _first_edge(collision_fn, poses, group))
+        self.any_fn: AnyFn = any_fn or _any_of(collision_fn)
         self.count = 0
 
     def poses(self, poses: NDArray[np.float64]) -> NDArray[np.bool_]:
@@ -592,9 +603,9 @@ class _Lookahead:
     ``step`` away) is left to the loop.
     """
 
-    def __init__(self, trees: tuple[Tree, Tree], sample_fn: UniformSampleFn, collision_fn: CollisionFn,
-                 weight: float, step: float, resolution: float, size: int = 32) -> None:
-        self.trees, self.sample_fn, self.collision_fn = trees, sample_fn, collision_fn
+    def __init__(self, trees: tuple[Tree, Tree], sample_fn: UniformSampleFn, any_fn: AnyFn,
+                 weight: float, step: float, resolution: float, size: int = 64) -> None:
+        self.trees, self.sample_fn, self.any_fn = trees, sample_fn, any_fn
         self.weight, self.step, self.size = weight, step, size
         self.per = max(1, math.ceil(step / resolution - 1e-9))
         self.local = _local_steps(step, self.per)
@@ -613,12 +624,18 @@ class _Lookahead:
         return int(self.near[k]), self.node[k], bool(self.hit[k]), self.per
 
     def grown(self, side: int, first_new: int) -> None:
-        """Tree ``side`` gained nodes from index ``first_new``: drop the later entries they are nearer."""
+        """Tree ``side`` gained nodes from index ``first_new``: redo the later entries they are nearer."""
         later = self.at + 1 + np.flatnonzero(self.ok[self.at + 1:] & (self.sides[self.at + 1:] == side))
         if later.size:
-            self._nearest(side, later, first_new)
+            moved = self._nearest(side, later, first_new)
+            if moved.size:
+                self._prepare(moved)
 
-    def _nearest(self, side: int, rows: NDArray[np.intp], first: int) -> None:
+    def _nearest(self, side: int, rows: NDArray[np.intp], first: int) -> NDArray[np.intp]:
+        """Set the nearest node of tree ``side``'s ``rows`` among its nodes from ``first`` on,
+        where one is strictly nearer than the nearest so far; the rows that changed."""
+        if not rows.size:
+            return rows
         tree = self.trees[side]
         d = tree.q[first: tree.n][None, :, :] - self.q[rows][:, None, :]  # as se2.squared_distances
         d[..., 2] = se2.wrap(d[..., 2]) * self.weight
@@ -626,37 +643,44 @@ class _Lookahead:
         d2 = np.einsum("ij,ij->i", flat, flat).reshape(len(rows), -1)
         j = d2.argmin(axis=1)
         best = d2[np.arange(len(rows)), j]
-        if first == 0:
-            self.near[rows], self.best[rows] = j, best
-        else:
-            self.ok[rows[best < self.best[rows]]] = False  # a new node is nearer: the loop's turn
+        if first:  # Tree.nearest takes the first of equals: an older node wins a tie
+            nearer = best < self.best[rows]
+            rows, j, best = rows[nearer], j[nearer], best[nearer]
+        self.near[rows], self.best[rows] = first + j, best
+        return rows
 
     def _fill(self, it: int) -> None:
         self.first = it
-        self.q = q = self.sample_fn.peek(self.size)
-        n = len(q)
+        self.q = self.sample_fn.peek(self.size)
+        n = len(self.q)
         self.sides = (np.arange(it, it + n) - 1) % 2
         self.near, self.best = np.zeros(n, dtype=np.intp), np.zeros(n)
         self.ok = np.ones(n, dtype=bool)
-        near_q = np.empty((n, 3))
+        self.node, self.hit = np.zeros((n, 3)), np.zeros(n, dtype=bool)
+        if n:
+            for side in (0, 1):
+                self._nearest(side, np.flatnonzero(self.sides == side), 0)
+            self._prepare(np.arange(n))
+
+    def _prepare(self, rows: NDArray[np.intp]) -> None:
+        """The one-step edges of ``rows`` from their nearest nodes, and their checks."""
+        near_q = np.empty((len(rows), 3))
         for side in (0, 1):
-            rows = np.flatnonzero(self.sides == side)
-            if rows.size:
-                self._nearest(side, rows, 0)
-                near_q[rows] = self.trees[side].q[self.near[rows]]
-        d = q - near_q  # as se2.difference, se2.norm and _stretch's one full step
+            mine = self.sides[rows] == side
+            near_q[mine] = self.trees[side].q[self.near[rows[mine]]]
+        d = self.q[rows] - near_q  # as se2.difference, se2.norm and _stretch's one full step
         d[:, 2] = se2.wrap(d[:, 2])
         w = self.weight
         dist = np.array([math.sqrt(a ** 2 + b ** 2 + (w * c) ** 2) for a, b, c in d.tolist()])
-        self.ok &= dist > self.step + 1e-9
-        poses = near_q[:, None, :] + (self.local[None, :] / dist[:, None])[:, :, None] * d[:, None, :]
-        self.node = near_q + (self.step / dist)[:, None] * d
-        self.node[:, 2] = se2.wrap(self.node[:, 2])
-        self.hit = np.zeros(n, dtype=bool)
-        sel = np.flatnonzero(self.ok)
-        if sel.size:
-            hits = self.collision_fn(poses[sel].reshape(-1, 3))
-            self.hit[sel] = hits.reshape(len(sel), self.per).any(axis=1)
+        ok = dist > self.step + 1e-9  # an edge reaching its sample is the loop's
+        self.ok[rows] = ok
+        rows, near_q, d, dist = rows[ok], near_q[ok], d[ok], dist[ok]
+        if rows.size:
+            node = near_q + (self.step / dist)[:, None] * d
+            node[:, 2] = se2.wrap(node[:, 2])
+            self.node[rows] = node
+            poses = near_q[:, None, :] + (self.local[None, :] / dist[:, None])[:, :, None] * d[:, None, :]
+            self.hit[rows] = self.any_fn(poses.reshape(-1, 3), self.per * np.arange(len(rows)))
 
 
 def _stretch(
@@ -701,6 +725,15 @@ def _local_steps(step: float, per: int) -> NDArray[np.float64]:
     return local
 
 
+def _any_of(collision_fn: CollisionFn) -> AnyFn:
+    """The default ``any_fn``: ``collision_fn`` of every pose, any per run."""
+
+    def any_fn(poses: NDArray[np.float64], starts: NDArray[np.intp]) -> NDArray[np.bool_]:
+        return np.asarray(np.logical_or.reduceat(collision_fn(poses), starts))
+
+    return any_fn
+
+
 def _first_edge(collision_fn: CollisionFn, poses: NDArray[np.float64], group: int) -> int:
     h = first_hit(collision_fn, poses, 2 * group)
     return h // group if h >= 0 else -1
@@ -739,20 +772,53 @@ def first_hit(collision_fn: CollisionFn, poses: NDArray[np.float64], chunk: int 
 
 
 def _shortcut(
-    poses: NDArray[np.float64], edge_fn: EdgeFn, rng: np.random.Generator, w: float,
+    poses: NDArray[np.float64], checks: _Checks, rng: np.random.Generator, w: float,
     resolution: float, attempts: int,
 ) -> NDArray[np.float64]:
-    """Random shortcuts: two poses drawn, joined by a straight SE(2) edge if it is free."""
-    for _ in range(attempts):
-        if len(poses) < 3:
-            break
-        i, j = sorted(rng.choice(len(poses), size=2, replace=False))
-        if j - i < 2:
+    """Random shortcuts: two poses drawn, joined by a straight SE(2) edge if it is free.
+
+    Most tries collide, so they are drawn a batch at a time and every 8th pose of each
+    try is checked first, all in one call; only a try that passes is checked pose by pose.
+    When one succeeds, the generator is wound back to just after its draw and the path is
+    cut there — the same draws, tries and path as one try at a time.
+    """
+    done, batch = 0, 4
+    while done < attempts and len(poses) >= 3:
+        n, state = len(poses), rng.bit_generator.state
+        tries = []  # (try number in the batch, i, j, the edge)
+        for a in range(min(batch, attempts - done)):
+            i, j = sorted(rng.choice(n, size=2, replace=False))
+            if j - i >= 2:
+                tries.append((a, i, j, se2.interpolate(poses[i], poses[j], w, resolution)))
+        first = _first_free(checks, [t[3] for t in tries])
+        checks.count += sum(len(t[3]) for t in tries[: first + 1])
+        if first == len(tries):
+            done, batch = done + min(batch, attempts - done), min(2 * batch, 64)
             continue
-        edge = se2.interpolate(poses[i], poses[j], w, resolution)
-        if edge_fn(edge, len(edge)) < 0:
-            poses = np.concatenate([poses[: i + 1], poses[j:]])
+        a, i, j, _ = tries[first]
+        rng.bit_generator.state = state  # wind back: draw the batch up to the shortcut again
+        for _ in range(a + 1):
+            rng.choice(n, size=2, replace=False)
+        poses = np.concatenate([poses[: i + 1], poses[j:]])
+        done, batch = done + a + 1, 4
     return poses
+
+
+def _first_free(checks: _Checks, edges: list[NDArray[np.float64]], stride: int = 8) -> int:
+    """The index of the first edge (pose array) with no pose in collision, or ``len(edges)``.
+
+    Every ``stride``-th pose of each edge is checked first, all edges in one call; the
+    edges that pass are then checked whole, in order, until one is free.
+    """
+    if not edges:
+        return 0
+    probes = [e[::stride] for e in edges]
+    starts = np.cumsum([0] + [len(p) for p in probes[:-1]])
+    passed = np.flatnonzero(~checks.any_fn(np.concatenate(probes), starts))
+    for k in passed:
+        if checks.edge_fn(edges[k], len(edges[k])) < 0:
+            return int(k)
+    return len(edges)
 
 
 @dataclass
@@ -832,7 +898,7 @@ def shrink_scales(min_area: float = 0.05, factor: float = 0.9) -> list[float]:
 def shrinking_rrt(
     start: Pose, goal: Pose, *, collision_fn_for: Callable[[float], CollisionFn], bounds: Bounds,
     rng: np.random.Generator, weight: float, scales: list[float] | None = None,
-    edge_fn_for: Callable[[float], EdgeFn] | None = None,
+    edge_fn_for: Callable[[float], EdgeFn] | None = None, any_fn_for: Callable[[float], AnyFn] | None = None,
     max_iterations: int = 2000, time_limit: float = 2.0, deadline: float | None = None,
     **kw: float,
 ) -> ShrinkResult:
@@ -848,8 +914,9 @@ def shrinking_rrt(
         The start and goal poses.
     collision_fn_for
         ``scale -> collision_fn`` for the body with both sides multiplied by ``scale``.
-    edge_fn_for
-        ``scale -> edge_fn`` (see :func:`plan_path`), or None for the default.
+    edge_fn_for, any_fn_for
+        ``scale -> edge_fn`` and ``scale -> any_fn`` (see :func:`plan_path`), or None for
+        the defaults.
     bounds
         ``(xmin, ymin, xmax, ymax)`` for the samples.
     rng
@@ -889,7 +956,8 @@ def shrinking_rrt(
                 return ShrinkResult(False, "time limit reached while shrinking", (), s, attempts)
         res = plan_path(start, goal, collision_fn=collision_fn_for(s), bounds=bounds, rng=rng,
                         weight=weight, max_iterations=max_iterations, time_limit=limit,
-                        edge_fn=edge_fn_for(s) if edge_fn_for else None, **kw)  # type: ignore[arg-type]
+                        edge_fn=edge_fn_for(s) if edge_fn_for else None,
+                        any_fn=any_fn_for(s) if any_fn_for else None, **kw)  # type: ignore[arg-type]
         attempts.append(ShrinkAttempt(s, s * s, res))
         if res.success:
             return ShrinkResult(True, f"path found at {s * s:.0%} of the body's area", res.path, s, attempts)
