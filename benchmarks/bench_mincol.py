@@ -8,8 +8,10 @@ process. Reported:
 
 1. the median time per ``mincol`` plan of each version, the ratio of the medians and the
    median of the per-query ratios (target ≤ 0.25), and the success counts of both;
-2. RRT-Connect's edge check per pose: the time spent in the collision check called by
-   RRT-Connect divided by the poses it was given, for each version (target ≤ 3 µs).
+2. the collision check per pose: the time spent in :class:`CollisionChecker`'s checks
+   (``collides``, and where the version has them ``first_hit`` and ``any_hit``: the
+   edges and the batches of edges RRT-Connect checks) divided by the poses they were
+   given, for each version (target ≤ 3 µs).
 
 Run: ``python benchmarks/bench_mincol.py [--seeds 10] [--baseline COMMIT] [--clutter 0.43]``.
 The default baseline is the last commit before the collision check got its clearance field.
@@ -26,6 +28,7 @@ import sys
 import tarfile
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -38,19 +41,22 @@ def worker(clutter: float, layout: str, seed: int) -> dict[str, float | bool | i
     from namo_edu.planners import plan
 
     spent = {"t": 0.0, "poses": 0, "calls": 0}
-    name = "first_hit" if hasattr(geometry.CollisionChecker, "first_hit") else "collides"
-    original = getattr(geometry.CollisionChecker, name)
 
-    def timed(self: object, poses: object, *args: object, **kw: object) -> object:
-        t = time.perf_counter()
-        out = original(self, poses, *args, **kw)
-        spent["t"] += time.perf_counter() - t
-        spent["poses"] += len(poses)  # type: ignore[arg-type]
-        spent["calls"] += 1
-        return out
+    def timed(original: Callable[..., object]) -> Callable[..., object]:
+        def check(self: object, poses: object, *args: object, **kw: object) -> object:
+            t = time.perf_counter()
+            out = original(self, poses, *args, **kw)
+            spent["t"] += time.perf_counter() - t
+            spent["poses"] += len(poses)  # type: ignore[arg-type]
+            spent["calls"] += 1
+            return out
+        return check
 
+    # Every collision check RRT-Connect makes: one pose array per call (none calls another).
+    for name in ("collides", "first_hit", "any_hit"):
+        if hasattr(geometry.CollisionChecker, name):
+            setattr(geometry.CollisionChecker, name, timed(getattr(geometry.CollisionChecker, name)))
     scene = scenarios.paper_room(clutter, seed, layout=layout)  # type: ignore[arg-type]
-    setattr(geometry.CollisionChecker, name, timed)
     t0 = time.perf_counter()
     result = plan(scene, "mincol", seed)
     return {"time": time.perf_counter() - t0, "success": result.success,

@@ -456,7 +456,9 @@ def plan_path(
         q_rand = sample_fn()
         status, j = run.extend(ta, q_rand, known)  # EXTEND(T_a, q_rand): one step towards the sample
         if status != TRAPPED:
-            status, k = run.connect(tb, ta.q[j].copy())  # CONNECT(T_b, q_new): until reached or trapped
+            first = run.look.connection() if known is not None and run.look is not None else None
+            # CONNECT(T_b, q_new): until reached or trapped
+            status, k = run.connect(tb, ta.q[j].copy(), first)
             if status == REACHED:
                 poses = run.joined(ta, j, tb, k)
                 if shortcut:
@@ -532,19 +534,32 @@ class _Run:
             self.look.grown(side, j)
         return ADVANCED, j
 
-    def connect(self, tree: Tree, q: NDArray[np.float64]) -> tuple[str, int]:
-        """CONNECT: edges from the node nearest ``q`` towards it, until it is reached or one collides."""
-        self.events.append(("connect", self.side(tree)))
-        return self.grow(tree, q, 0)
+    def connect(self, tree: Tree, q: NDArray[np.float64], first: tuple[int, bool] | None = None,
+                ) -> tuple[str, int]:
+        """CONNECT: edges from the node nearest ``q`` towards it, until it is reached or one collides.
 
-    def grow(self, tree: Tree, q: NDArray[np.float64], max_edges: int) -> tuple[str, int]:
+        ``first``: its nearest node and whether its first edge collides, worked out ahead.
+        """
+        self.events.append(("connect", self.side(tree)))
+        return self.grow(tree, q, 0, first)
+
+    def grow(self, tree: Tree, q: NDArray[np.float64], max_edges: int,
+             first: tuple[int, bool] | None = None) -> tuple[str, int]:
         """Add the free edges of the stretch towards ``q``: the status and the last node's index.
 
         The whole stretch is checked in one go, edge by edge, stopping at the first pose in
         collision; every edge before it gets a node (EXTEND, ``max_edges`` 1, has one edge).
         """
-        i = tree.nearest(q, distance_fn=self.distance_fn)
-        if max_edges == 0 and self.probe:
+        if first is not None:  # a CONNECT whose first edge was worked out ahead
+            i, collides = first
+            self.checks.count += self.look.per if self.look is not None else 0
+            if collides:
+                return TRAPPED, -1
+            s = self.extend_fn(tree.q[i], q, 0)
+            rest = self.checks.edges(s.poses[s.per:], s.per)
+            hit = rest + 1 if rest >= 0 else -1
+        elif max_edges == 0 and self.probe:
+            i = tree.nearest(q, distance_fn=self.distance_fn)
             # CONNECT is mostly trapped at its first edge: that edge (EXTEND's) is checked
             # alone first, the rest of the stretch only if it is free (the same answer).
             s = self.extend_fn(tree.q[i], q, 1)
@@ -554,6 +569,7 @@ class _Run:
                 rest = self.checks.edges(s.poses[s.per:], s.per)
                 hit = rest + 1 if rest >= 0 else -1
         else:
+            i = tree.nearest(q, distance_fn=self.distance_fn)
             s = self.extend_fn(tree.q[i], q, max_edges)
             hit = self.checks.edges(s.poses, s.per)
         free = len(s.nodes) if hit < 0 else min(hit, len(s.nodes) - 1)
@@ -588,19 +604,85 @@ class _Run:
 _Known = tuple[int, NDArray[np.float64], bool, int]
 
 
-class _Lookahead:
-    """EXTENDs worked out ahead, a batch of iterations in one numpy pass (the same search).
+class _Steps:
+    """One-step edges from a tree's node nearest each target towards it, and their checks.
 
-    In a cluttered room most EXTENDs are trapped and leave both trees as they were, so the
-    node nearest each of the next samples, the one-step edge towards it and that edge's
-    collision check can be computed for many iterations at once, from samples already drawn.
-    An iteration takes its entry only while it still holds: whenever a tree gains nodes, the
-    entries of that tree's later iterations are compared with the new nodes, and one whose
-    sample lies strictly nearer a new node is dropped and computed in the loop as usual.
-    Every number is computed as the loop computes it, so the trees, the path, the events and
-    the counts are those of one iteration at a time. Only the default SE(2) ``sample_fn``,
-    ``distance_fn`` and ``extend_fn`` are looked ahead; an edge reaching its sample (at most
-    ``step`` away) is left to the loop.
+    Row ``k`` is a target (a sample, or a new node) and the tree it is stepped from; every
+    number is computed as :meth:`Tree.nearest` and the default ``extend_fn`` compute it.
+    """
+
+    def __init__(self, look: _Lookahead, targets: NDArray[np.float64], sides: NDArray[np.intp]) -> None:
+        n = len(targets)
+        self.look, self.targets, self.sides = look, targets, sides
+        self.near, self.best = np.zeros(n, dtype=np.intp), np.zeros(n)
+        self.ok = np.zeros(n, dtype=bool)  # worked out (unless stale)
+        self.stale = np.zeros(n, dtype=bool)  # a node added since is nearer: to work out again
+        self.node, self.hit = np.zeros((n, 3)), np.zeros(n, dtype=bool)
+
+    def redo(self, rows: NDArray[np.intp]) -> None:
+        """Work ``rows`` out afresh: the nearest node among all, the edge, the check."""
+        for side in (0, 1):
+            self._nearest(side, rows[self.sides[rows] == side])
+        self.stale[rows] = False
+        self.prepare(rows)
+
+    def outdate(self, side: int, rows: NDArray[np.intp], first: int) -> None:
+        """Mark the ``rows`` (stepping from tree ``side``) to which one of its nodes from
+        ``first`` on is strictly nearer than their nearest: they are worked out again."""
+        if rows.size:
+            best = self._distances(side, rows, first).min(axis=1)
+            self.stale[rows[best < self.best[rows]]] = True  # an older node wins a tie
+
+    def _nearest(self, side: int, rows: NDArray[np.intp]) -> None:
+        if rows.size:
+            d2 = self._distances(side, rows, 0)
+            j = d2.argmin(axis=1)  # the first of equals, as Tree.nearest
+            self.near[rows], self.best[rows] = j, d2[np.arange(len(rows)), j]
+
+    def _distances(self, side: int, rows: NDArray[np.intp], first: int) -> NDArray[np.float64]:
+        tree = self.look.trees[side]
+        d = tree.q[first: tree.n][None, :, :] - self.targets[rows][:, None, :]  # as se2.squared_distances
+        d[..., 2] = se2.wrap(d[..., 2]) * self.look.weight
+        flat = d.reshape(-1, 3)
+        d2: NDArray[np.float64] = np.einsum("ij,ij->i", flat, flat).reshape(len(rows), -1)
+        return d2
+
+    def prepare(self, rows: NDArray[np.intp]) -> None:
+        """The one-step edges of ``rows`` from their nearest nodes, and their checks."""
+        look = self.look
+        near_q = np.empty((len(rows), 3))
+        for side in (0, 1):
+            mine = self.sides[rows] == side
+            near_q[mine] = look.trees[side].q[self.near[rows[mine]]]
+        d = self.targets[rows] - near_q  # as se2.difference, se2.norm and _stretch's one full step
+        d[:, 2] = se2.wrap(d[:, 2])
+        w = look.weight
+        dist = np.array([math.sqrt(a ** 2 + b ** 2 + (w * c) ** 2) for a, b, c in d.tolist()])
+        ok = dist > look.step + 1e-9  # an edge reaching its target is the loop's
+        self.ok[rows] = ok
+        rows, near_q, d, dist = rows[ok], near_q[ok], d[ok], dist[ok]
+        if rows.size:
+            node = near_q + (look.step / dist)[:, None] * d
+            node[:, 2] = se2.wrap(node[:, 2])
+            self.node[rows] = node
+            poses = near_q[:, None, :] + (look.local[None, :] / dist[:, None])[:, :, None] * d[:, None, :]
+            self.hit[rows] = look.any_fn(poses.reshape(-1, 3), look.per * np.arange(len(rows)))
+
+
+class _Lookahead:
+    """EXTENDs and CONNECTs worked out ahead, a batch of iterations in one numpy pass (the same search).
+
+    In a cluttered room most EXTENDs are trapped and leave both trees as they were, and a
+    CONNECT mostly stops at its first edge. So for many iterations at once, from samples
+    already drawn, the node nearest each sample, the one-step edge towards it and that
+    edge's check are computed; where that EXTEND would be free, the CONNECT's first edge
+    too (from the other tree's node nearest the new node). An iteration takes its entries
+    only while they still hold: whenever a tree gains nodes, the later entries stepping from
+    that tree are compared with the new nodes, and one a new node is strictly nearer is
+    marked stale and worked out again when its iteration comes (with the others stale then). Every number is computed as the loop computes it, so the trees, the
+    path, the events and the counts are those of one iteration at a time. Only the default
+    SE(2) ``sample_fn``, ``distance_fn`` and ``extend_fn`` are looked ahead; an edge
+    reaching its target (at most ``step`` away) is left to the loop.
     """
 
     def __init__(self, trees: tuple[Tree, Tree], sample_fn: UniformSampleFn, any_fn: AnyFn,
@@ -610,77 +692,66 @@ class _Lookahead:
         self.per = max(1, math.ceil(step / resolution - 1e-9))
         self.local = _local_steps(step, self.per)
         self.first, self.at = 0, 0
-        self.ok = np.zeros(0, dtype=bool)
+        self.ext = self.con = _Steps(self, np.zeros((0, 3)), np.zeros(0, dtype=np.intp))
 
     def extension(self, it: int) -> _Known | None:
-        """Iteration ``it``'s EXTEND if it was worked out ahead and still holds, else None."""
+        """Iteration ``it``'s EXTEND if it was worked out ahead, else None."""
         k = it - self.first
-        if not 0 <= k < len(self.ok):
+        if not 0 <= k < len(self.ext.ok):
             self._fill(it)
             k = 0
         self.at = k
-        if k >= len(self.ok) or not self.ok[k]:
+        e = self.ext
+        if k >= len(e.ok) or not e.ok[k]:
             return None
-        return int(self.near[k]), self.node[k], bool(self.hit[k]), self.per
+        if e.stale[k] or self.con.stale[k]:
+            self._refresh(k)
+            if not e.ok[k]:
+                return None
+        return int(e.near[k]), e.node[k], bool(e.hit[k]), self.per
+
+    def connection(self) -> tuple[int, bool] | None:
+        """The CONNECT's first edge of the iteration whose EXTEND was just taken: (nearest node, collides)."""
+        k, c = self.at, self.con
+        if k < len(c.ok) and c.ok[k]:
+            return int(c.near[k]), bool(c.hit[k])
+        return None
 
     def grown(self, side: int, first_new: int) -> None:
-        """Tree ``side`` gained nodes from index ``first_new``: redo the later entries they are nearer."""
-        later = self.at + 1 + np.flatnonzero(self.ok[self.at + 1:] & (self.sides[self.at + 1:] == side))
-        if later.size:
-            moved = self._nearest(side, later, first_new)
-            if moved.size:
-                self._prepare(moved)
+        """Tree ``side`` gained nodes from index ``first_new``: outdate the later entries they are nearer."""
+        later = slice(self.at + 1, None)
+        for steps in (self.ext, self.con):
+            rows = np.flatnonzero(steps.ok[later] & ~steps.stale[later] & (steps.sides[later] == side))
+            steps.outdate(side, self.at + 1 + rows, first_new)
 
-    def _nearest(self, side: int, rows: NDArray[np.intp], first: int) -> NDArray[np.intp]:
-        """Set the nearest node of tree ``side``'s ``rows`` among its nodes from ``first`` on,
-        where one is strictly nearer than the nearest so far; the rows that changed."""
-        if not rows.size:
-            return rows
-        tree = self.trees[side]
-        d = tree.q[first: tree.n][None, :, :] - self.q[rows][:, None, :]  # as se2.squared_distances
-        d[..., 2] = se2.wrap(d[..., 2]) * self.weight
-        flat = d.reshape(-1, 3)
-        d2 = np.einsum("ij,ij->i", flat, flat).reshape(len(rows), -1)
-        j = d2.argmin(axis=1)
-        best = d2[np.arange(len(rows)), j]
-        if first:  # Tree.nearest takes the first of equals: an older node wins a tie
-            nearer = best < self.best[rows]
-            rows, j, best = rows[nearer], j[nearer], best[nearer]
-        self.near[rows], self.best[rows] = first + j, best
-        return rows
+    def _refresh(self, k: int) -> None:
+        """Work out again every stale entry from row ``k`` on, in one pass."""
+        e, c = self.ext, self.con
+        rows = k + np.flatnonzero(e.stale[k:])
+        if rows.size:
+            e.redo(rows)
+            self._connections(rows)
+        rows = k + np.flatnonzero(c.stale[k:])
+        if rows.size:
+            c.redo(rows)
 
     def _fill(self, it: int) -> None:
         self.first = it
-        self.q = self.sample_fn.peek(self.size)
-        n = len(self.q)
-        self.sides = (np.arange(it, it + n) - 1) % 2
-        self.near, self.best = np.zeros(n, dtype=np.intp), np.zeros(n)
-        self.ok = np.ones(n, dtype=bool)
-        self.node, self.hit = np.zeros((n, 3)), np.zeros(n, dtype=bool)
-        if n:
-            for side in (0, 1):
-                self._nearest(side, np.flatnonzero(self.sides == side), 0)
-            self._prepare(np.arange(n))
+        q = self.sample_fn.peek(self.size)
+        sides = (np.arange(it, it + len(q)) - 1) % 2
+        self.ext, self.con = _Steps(self, q, sides), _Steps(self, np.zeros((len(q), 3)), 1 - sides)
+        if len(q):
+            self.ext.redo(np.arange(len(q)))
+            self._connections(np.arange(len(q)))
 
-    def _prepare(self, rows: NDArray[np.intp]) -> None:
-        """The one-step edges of ``rows`` from their nearest nodes, and their checks."""
-        near_q = np.empty((len(rows), 3))
-        for side in (0, 1):
-            mine = self.sides[rows] == side
-            near_q[mine] = self.trees[side].q[self.near[rows[mine]]]
-        d = self.q[rows] - near_q  # as se2.difference, se2.norm and _stretch's one full step
-        d[:, 2] = se2.wrap(d[:, 2])
-        w = self.weight
-        dist = np.array([math.sqrt(a ** 2 + b ** 2 + (w * c) ** 2) for a, b, c in d.tolist()])
-        ok = dist > self.step + 1e-9  # an edge reaching its sample is the loop's
-        self.ok[rows] = ok
-        rows, near_q, d, dist = rows[ok], near_q[ok], d[ok], dist[ok]
+    def _connections(self, rows: NDArray[np.intp]) -> None:
+        """The CONNECT entries of ``rows``: towards each free EXTEND's new node."""
+        e, c = self.ext, self.con
+        c.ok[rows] = c.stale[rows] = False
+        rows = rows[e.ok[rows] & ~e.hit[rows]]
         if rows.size:
-            node = near_q + (self.step / dist)[:, None] * d
-            node[:, 2] = se2.wrap(node[:, 2])
-            self.node[rows] = node
-            poses = near_q[:, None, :] + (self.local[None, :] / dist[:, None])[:, :, None] * d[:, None, :]
-            self.hit[rows] = self.any_fn(poses.reshape(-1, 3), self.per * np.arange(len(rows)))
+            c.targets[rows] = e.node[rows]
+            c.redo(rows)
 
 
 def _stretch(
