@@ -234,7 +234,10 @@ python docs/make_results.py
   at IDBFS depth 0, and searched again at each deeper depth, where the push outcomes the
   search cached for their footprints stay valid. The trace records every attempt, so the
   explorers step through the same search. Plans differ from those of the package before
-  these changes; the earlier tables are in the repository's history.
+  these changes; the earlier tables are in the repository's history. The later speed-ups
+  (EXTENDs worked out ahead, shortcut tries in batches, design §2.2) change no plan: the
+  test suite replans 24 saved plans bit for bit, and this page's script replans the ten
+  43 % rooms and checks their outcomes against the rows.
 * **The rooms are not the paper's rooms.** The paper gives the room (38 × 19 cm), the 20
   squares, their side per clutter level and "near evenly distributed"; the layout is a
   reading (design §1.1). In the aligned grid, the free bands between rows are 7.6 − side

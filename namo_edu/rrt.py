@@ -673,16 +673,18 @@ class _Lookahead:
     """EXTENDs and CONNECTs worked out ahead, a batch of iterations in one numpy pass (the same search).
 
     In a cluttered room most EXTENDs are trapped and leave both trees as they were, and a
-    CONNECT mostly stops at its first edge. So for many iterations at once, from samples
-    already drawn, the node nearest each sample, the one-step edge towards it and that
-    edge's check are computed; where that EXTEND would be free, the CONNECT's first edge
-    too (from the other tree's node nearest the new node). An iteration takes its entries
-    only while they still hold: whenever a tree gains nodes, the later entries stepping from
-    that tree are compared with the new nodes, and one a new node is strictly nearer is
-    marked stale and worked out again when its iteration comes (with the others stale then). Every number is computed as the loop computes it, so the trees, the
-    path, the events and the counts are those of one iteration at a time. Only the default
-    SE(2) ``sample_fn``, ``distance_fn`` and ``extend_fn`` are looked ahead; an edge
-    reaching its target (at most ``step`` away) is left to the loop.
+    CONNECT mostly stops at its first edge. So for the next ``size`` iterations at once, from
+    samples already drawn, the node nearest each sample, the one-step edge towards it and
+    that edge's check are computed; where that EXTEND would be free, the CONNECT's first
+    edge too (from the other tree's node nearest the new node; ``window`` rows ahead, as
+    these go stale fast). An iteration takes its entries only while they still hold:
+    whenever a tree gains nodes, the later entries stepping from that tree are compared with
+    the new nodes, and one a new node is strictly nearer is marked stale, to be worked out
+    again (with the others stale then) when its iteration comes. Every number is computed
+    as the loop computes it, so the trees, the path, the events and the counts are those of
+    one iteration at a time. Only the default SE(2) ``sample_fn``, ``distance_fn`` and
+    ``extend_fn`` are looked ahead; an edge reaching its target (at most ``step`` away) is
+    left to the loop.
     """
 
     def __init__(self, trees: tuple[Tree, Tree], sample_fn: UniformSampleFn, any_fn: AnyFn,
@@ -692,6 +694,7 @@ class _Lookahead:
         self.per = max(1, math.ceil(step / resolution - 1e-9))
         self.local = _local_steps(step, self.per)
         self.first, self.at = 0, 0
+        self.window = 8  # CONNECT entries are worked out this many rows ahead: they go stale fast
         self.ext = self.con = _Steps(self, np.zeros((0, 3)), np.zeros(0, dtype=np.intp))
 
     def extension(self, it: int) -> _Known | None:
@@ -725,13 +728,14 @@ class _Lookahead:
             steps.outdate(side, self.at + 1 + rows, first_new)
 
     def _refresh(self, k: int) -> None:
-        """Work out again every stale entry from row ``k`` on, in one pass."""
+        """Work out again the stale EXTEND entries from row ``k`` on, and the stale CONNECT
+        entries of the next ``window`` rows, in one pass each."""
         e, c = self.ext, self.con
         rows = k + np.flatnonzero(e.stale[k:])
         if rows.size:
             e.redo(rows)
             self._connections(rows)
-        rows = k + np.flatnonzero(c.stale[k:])
+        rows = k + np.flatnonzero(c.stale[k: k + self.window])
         if rows.size:
             c.redo(rows)
 
@@ -745,13 +749,13 @@ class _Lookahead:
             self._connections(np.arange(len(q)))
 
     def _connections(self, rows: NDArray[np.intp]) -> None:
-        """The CONNECT entries of ``rows``: towards each free EXTEND's new node."""
+        """The CONNECT entries of ``rows``, towards each free EXTEND's new node: set stale,
+        to be worked out ``window`` rows at a time as their iterations come."""
         e, c = self.ext, self.con
         c.ok[rows] = c.stale[rows] = False
         rows = rows[e.ok[rows] & ~e.hit[rows]]
-        if rows.size:
-            c.targets[rows] = e.node[rows]
-            c.redo(rows)
+        c.targets[rows] = e.node[rows]
+        c.ok[rows] = c.stale[rows] = True
 
 
 def _stretch(
