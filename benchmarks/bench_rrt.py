@@ -3,7 +3,8 @@
 The paper used OMPL; namo_edu writes RRT-Connect itself. Both plan the same SE(2) queries
 — paper rooms, the body scaled so that its start and goal are free — with the same range
 (1 cm), the same edge-checking resolution and the same time budget. Ours runs as the
-planners run it: the clearance-field check, whole stretches at once. OMPL runs twice: with
+planners run it: the clearance-field check, whole stretches at once, EXTENDs worked out
+ahead in batches (design §2.2). OMPL runs twice: with
 the shapely check a user would write (prepared room and obstacle union), and with our
 fastest single-pose check (:meth:`CollisionChecker.collides` on one pose, clearance field
 first), so the race is the planners' and not the checkers'. The figures are medians over
@@ -46,6 +47,7 @@ def ours(scene: scenarios.Scenario, scale: float, seed: int, budget: float) -> t
     res = plan_path(scene.start, scene.goal,
                     collision_fn=lambda q: checker.collides(q, length, width),
                     edge_fn=lambda q, group: checker.first_hit(q, length, width, group),
+                    any_fn=lambda q, starts: checker.any_hit(q, starts, length, width),
                     bounds=scene.room, rng=np.random.default_rng(seed), weight=r.length / 2,
                     step=STEP, resolution=RESOLUTION, max_iterations=10**9, time_limit=budget)
     return res.success, res.time_s, res.collision_checks / max(res.time_s, 1e-9)

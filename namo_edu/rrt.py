@@ -694,7 +694,7 @@ class _Lookahead:
         self.per = max(1, math.ceil(step / resolution - 1e-9))
         self.local = _local_steps(step, self.per)
         self.first, self.at = 0, 0
-        self.window = 8  # CONNECT entries are worked out this many rows ahead: they go stale fast
+        self.window = 16  # CONNECT entries are worked out this many rows ahead: they go stale fast
         self.ext = self.con = _Steps(self, np.zeros((0, 3)), np.zeros(0, dtype=np.intp))
 
     def extension(self, it: int) -> _Known | None:
@@ -716,7 +716,7 @@ class _Lookahead:
     def connection(self) -> tuple[int, bool] | None:
         """The CONNECT's first edge of the iteration whose EXTEND was just taken: (nearest node, collides)."""
         k, c = self.at, self.con
-        if k < len(c.ok) and c.ok[k]:
+        if k < len(c.ok) and c.ok[k] and not c.stale[k]:
             return int(c.near[k]), bool(c.hit[k])
         return None
 
