@@ -860,17 +860,17 @@ def _shortcut(
     done, batch = 0, 4
     while done < attempts and len(poses) >= 3:
         n, state = len(poses), rng.bit_generator.state
-        tries = []  # (try number in the batch, i, j, the edge)
+        tries = []  # (try number in the batch, i, j)
         for a in range(min(batch, attempts - done)):
             i, j = sorted(rng.choice(n, size=2, replace=False))
             if j - i >= 2:
-                tries.append((a, i, j, se2.interpolate(poses[i], poses[j], w, resolution)))
-        first = _first_free(checks, [t[3] for t in tries])
-        checks.count += sum(len(t[3]) for t in tries[: first + 1])
+                tries.append((a, i, j))
+        first, checked = _first_free(checks, poses, tries, w, resolution)
+        checks.count += checked
         if first == len(tries):
             done, batch = done + min(batch, attempts - done), min(2 * batch, 64)
             continue
-        a, i, j, _ = tries[first]
+        a, i, j = tries[first]
         rng.bit_generator.state = state  # wind back: draw the batch up to the shortcut again
         for _ in range(a + 1):
             rng.choice(n, size=2, replace=False)
@@ -879,21 +879,36 @@ def _shortcut(
     return poses
 
 
-def _first_free(checks: _Checks, edges: list[NDArray[np.float64]], stride: int = 8) -> int:
-    """The index of the first edge (pose array) with no pose in collision, or ``len(edges)``.
+def _first_free(
+    checks: _Checks, poses: NDArray[np.float64], tries: list[tuple[int, int, int]], w: float,
+    resolution: float, stride: int = 8,
+) -> tuple[int, int]:
+    """The first try whose straight edge is free (``len(tries)`` if none), and the poses it
+    and the tries before it have, as checked one at a time.
 
-    Every ``stride``-th pose of each edge is checked first, all edges in one call; the
-    edges that pass are then checked whole, in order, until one is free.
+    Every ``stride``-th pose of each try's edge is checked first, all tries in one call;
+    the edges that pass are then made and checked whole, in order, until one is free.
     """
-    if not edges:
-        return 0
-    probes = [e[::stride] for e in edges]
+    if not tries:
+        return 0, 0
+    probes = [se2.interpolate(poses[i], poses[j], w, resolution, stride) for _, i, j in tries]
     starts = np.cumsum([0] + [len(p) for p in probes[:-1]])
-    passed = np.flatnonzero(~checks.any_fn(np.concatenate(probes), starts))
-    for k in passed:
-        if checks.edge_fn(edges[k], len(edges[k])) < 0:
-            return int(k)
-    return len(edges)
+    passed = set(np.flatnonzero(~checks.any_fn(np.concatenate(probes), starts)).tolist())
+    checked = 0
+    for k, (_, i, j) in enumerate(tries):
+        if k not in passed:
+            checked += _interpolated(poses[i], poses[j], w, resolution)
+            continue
+        edge = se2.interpolate(poses[i], poses[j], w, resolution)
+        checked += len(edge)
+        if checks.edge_fn(edge, len(edge)) < 0:
+            return k, checked
+    return len(tries), checked
+
+
+def _interpolated(a: NDArray[np.float64], b: NDArray[np.float64], w: float, resolution: float) -> int:
+    """How many poses :func:`se2.interpolate` puts on the edge from ``a`` to ``b``."""
+    return max(1, math.ceil(se2.norm(se2.difference(a, b), w) / resolution)) + 1
 
 
 @dataclass

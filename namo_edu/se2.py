@@ -155,7 +155,7 @@ def squared_distances(qs: NDArray[np.float64], q: NDArray[np.float64], w: float)
 
 
 def interpolate(
-    a: NDArray[np.float64], b: NDArray[np.float64], w: float, resolution: float
+    a: NDArray[np.float64], b: NDArray[np.float64], w: float, resolution: float, stride: int = 1,
 ) -> NDArray[np.float64]:
     """Poses from a to b (both included) at most ``resolution`` apart in the metric.
 
@@ -169,6 +169,9 @@ def interpolate(
         The metric's weight on the heading difference (cm/rad).
     resolution
         The largest step in the metric.
+    stride
+        Keep every ``stride``-th pose only (the first included): the same poses as
+        ``interpolate(a, b, w, resolution)[::stride]``, without computing the others.
 
     Returns
     -------
@@ -184,7 +187,7 @@ def interpolate(
     """
     d = difference(a, b)
     n = max(1, math.ceil(norm(d, w) / resolution))
-    t = (np.arange(n + 1, dtype=np.float64) / n)[:, None]
+    t = (np.arange(0, n + 1, stride, dtype=np.float64) / n)[:, None]
     out = a + t * d
     out[:, 2] = wrap(out[:, 2])
     return out

@@ -101,3 +101,27 @@ def test_clearance_field_is_the_signed_distance() -> None:
     pts = np.array([[2.0, 2.0], [2.0, 1.25], [4.0, 2.0], [4.0, 4.0], [8.0, 5.0], [9.5, 5.0], [10.5, 5.0]])
     want = [-1.0, -0.25, 1.0, math.sqrt(2.0), 2.0, 0.5, -0.5]  # inside, outside, walls
     assert field.at(pts) == pytest.approx(want, abs=1e-9)
+
+
+@pytest.mark.parametrize("field_step", [0.05, None])
+def test_any_hit_is_any_collision_of_each_run(field_step: float | None) -> None:
+    """Runs of poses near the objects: True exactly where the exact test finds a colliding pose."""
+    scene = scenarios.paper_room(0.43, 3, layout="scatter")
+    state = scene.initial_state()
+    exact = CollisionChecker(scene, state)
+    checker = CollisionChecker(scene, state, field_step=field_step)
+    rng = np.random.default_rng(11)
+    corners = np.array([p for poly in scene.polygons(state) for p in poly])
+    lengths = rng.integers(1, 30, size=400)
+    base = corners[rng.integers(len(corners), size=len(lengths))]
+    heading = rng.uniform(-math.pi, math.pi, size=len(lengths))
+    runs = [np.column_stack([b[0] + rng.normal(0.0, 1.0) + 0.1 * np.arange(n),
+                             np.full(n, b[1] + rng.normal(0.0, 1.0)), np.full(n, h)])
+            for b, h, n in zip(base, heading, lengths, strict=True)]
+    starts = np.cumsum([0, *lengths[:-1]])
+    poses = np.concatenate(runs)
+    for scale in SCALES:
+        length, width = scene.robot.length * scale, scene.robot.width * scale
+        want = [bool(exact.collides(r, length, width).any()) for r in runs]
+        assert checker.any_hit(poses, starts, length, width).tolist() == want
+        assert 0 < sum(want) < len(want)  # both answers occur

@@ -659,3 +659,23 @@ def test_swept_region_exact_small_case() -> None:
     assert region.bounds == (0.0, 0.0, 4.0, 1.0)
     diag = swept_region([UNIT, [(x + 2.0, y + 2.0) for x, y in UNIT]])
     assert diag.area == pytest.approx(1.0 + 2 * math.sqrt(2) * math.sqrt(2))  # 1 + d·√2
+
+
+def test_shares_area_is_an_overlap_above_area_eps() -> None:
+    """The cheap paths (disjoint, inside) give the answer of the intersection's area."""
+    from namo_edu.geometry import overlap_area, shares_area
+    from namo_edu.polygon import AREA_EPS
+
+    region = shapely.union_all([shapely.box(0, 0, 6, 2), shapely.box(4, 0, 6, 6)])  # an L, not convex
+    shapely.prepare(region)
+    rng = np.random.default_rng(5)
+    seen = set()
+    corners = zip(rng.uniform(-2, 8, 500), rng.uniform(-2, 8, 500), rng.uniform(0.2, 2.0, 500), strict=True)
+    for x, y, s in corners:
+        poly = shapely.box(x, y, x + s, y + s)
+        want = overlap_area(region, poly) > AREA_EPS
+        assert shares_area(region, poly) == want
+        seen.add((want, bool(region.contains(poly))))
+    touching = shapely.box(6, 0, 7, 1)  # shares only an edge
+    assert region.intersects(touching) and not shares_area(region, touching)
+    assert seen == {(False, False), (True, False), (True, True)}  # outside, crossing, inside

@@ -279,4 +279,5 @@ def test_extends_worked_out_ahead_change_nothing(
     assert a.success == (scale < 0.5)  # 43 % at 0.3 finds its path; the others run out of iterations
     for ta, tb in ((a.start_tree, b.start_tree), (a.goal_tree, b.goal_tree)):
         assert ta.n == tb.n
-        assert np.array_equal(ta.q[: ta.n], tb.q[: tb.n]) and np.array_equal(ta.parent[: ta.n], tb.parent[: tb.n])
+        assert np.array_equal(ta.q[: ta.n], tb.q[: tb.n])
+        assert np.array_equal(ta.parent[: ta.n], tb.parent[: tb.n])
