@@ -183,7 +183,18 @@ def swept_body(poses: Iterable[Pose], robot: RobotSpec, scale: float = 1.0) -> B
     >>> swept_body([Pose(0.0, 0.0, 0.0), Pose(1.0, 0.0, 0.0)], RobotSpec()).area  # 5.5 × 2.25
     12.375
     """
-    return shapely.union_all([robot_body(p, robot, scale) for p in poses])
+    poses = list(poses)
+    if not poses:
+        return shapely.union_all([])
+    # The corners of every body at once, each number as robot_body computes it.
+    hl, hw = robot.length * scale / 2.0, robot.width * scale / 2.0
+    lx, ly = np.array([-hl, hl, hl, -hl]), np.array([-hw, -hw, hw, hw])
+    c = np.array([math.cos(p.theta) for p in poses])[:, None]
+    s = np.array([math.sin(p.theta) for p in poses])[:, None]
+    x0 = np.array([p.x for p in poses])[:, None]
+    y0 = np.array([p.y for p in poses])[:, None]
+    corners = np.stack([x0 + c * lx - s * ly, y0 + s * lx + c * ly], axis=-1)
+    return shapely.union_all(shapely.polygons(corners))
 
 
 def overlap_area(a: BaseGeometry, b: BaseGeometry) -> float:

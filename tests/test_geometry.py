@@ -679,3 +679,18 @@ def test_shares_area_is_an_overlap_above_area_eps() -> None:
     touching = shapely.box(6, 0, 7, 1)  # shares only an edge
     assert region.intersects(touching) and not shares_area(region, touching)
     assert seen == {(False, False), (True, False), (True, True)}  # outside, crossing, inside
+
+
+def test_swept_body_is_the_union_of_the_bodies_bit_for_bit() -> None:
+    """All corners at once give the very geometry of one robot_body per pose (footprints, region ids)."""
+    from namo_edu.geometry import robot_body, swept_body
+    from namo_edu.model import Pose, RobotSpec
+
+    rng = np.random.default_rng(0)
+    robot = RobotSpec()
+    for n in (1, 2, 40, 250):
+        poses = [Pose(*map(float, (rng.uniform(0, 38), rng.uniform(0, 19), rng.uniform(-7, 7)))) for _ in range(n)]
+        for scale in (1.0, 0.7):
+            want = shapely.union_all([robot_body(p, robot, scale) for p in poses])
+            assert shapely.to_wkb(swept_body(poses, robot, scale)) == shapely.to_wkb(want)
+    assert swept_body([], robot).is_empty
