@@ -689,7 +689,8 @@ def test_swept_body_is_the_union_of_the_bodies_bit_for_bit() -> None:
     rng = np.random.default_rng(0)
     robot = RobotSpec()
     for n in (1, 2, 40, 250):
-        poses = [Pose(*map(float, (rng.uniform(0, 38), rng.uniform(0, 19), rng.uniform(-7, 7)))) for _ in range(n)]
+        poses = [Pose(float(rng.uniform(0, 38)), float(rng.uniform(0, 19)), float(rng.uniform(-7, 7)))
+                 for _ in range(n)]
         for scale in (1.0, 0.7):
             want = shapely.union_all([robot_body(p, robot, scale) for p in poses])
             assert shapely.to_wkb(swept_body(poses, robot, scale)) == shapely.to_wkb(want)
