@@ -777,8 +777,8 @@ class ClearanceField:
         ny = int(math.ceil((y1 - y0 + 2 * pad) / step)) + 1
         self.shape = (nx, ny)
         self.margin = step / math.sqrt(2.0)
-        gx = self.origin[0] + step * np.arange(nx)
-        gy = self.origin[1] + step * np.arange(ny)
+        gx: FloatArray = self.origin[0] + step * np.arange(nx, dtype=np.float64)
+        gy: FloatArray = self.origin[1] + step * np.arange(ny, dtype=np.float64)
         # The walls: distance to the nearest one inside the room, negative outside.
         wx = np.minimum(gx - x0, x1 - gx)
         wy = np.minimum(gy - y0, y1 - gy)
@@ -791,8 +791,7 @@ class ClearanceField:
             hi = np.ceil((p.max(axis=0) + cap - np.array(self.origin)) / step).astype(int) + 1
             lo = np.maximum(lo, 0)
             hi = np.minimum(hi, [nx, ny])
-            px, py = np.meshgrid(gx[lo[0]:hi[0]], gy[lo[1]:hi[1]], indexing="ij")
-            d = _signed_distance(p, px.ravel(), py.ravel()).reshape(px.shape)
+            d = _signed_distance(p, gx[lo[0]:hi[0]], gy[lo[1]:hi[1]])
             sub = field[lo[0]:hi[0], lo[1]:hi[1]]
             np.minimum(sub, d, out=sub)
         self.values = field
@@ -907,22 +906,32 @@ class ClearanceField:
         return got
 
 
-def _signed_distance(p: FloatArray, x: FloatArray, y: FloatArray) -> FloatArray:
-    """Signed distance of points to a counter-clockwise convex polygon (negative inside)."""
-    a = p
-    b = np.roll(p, -1, axis=0)
-    e = b - a
+def _signed_distance(p: FloatArray, gx: FloatArray, gy: FloatArray) -> FloatArray:
+    """Signed distance of the grid nodes ``gx × gy`` to a counter-clockwise convex polygon.
+
+    Negative inside. Edge by edge, every term is an outer sum of a function of x and one
+    of y, so each costs a few passes over the grid: the distance to the nearest point of
+    each edge, and the side of each edge's line (inside, every side is ≤ 0).
+    """
+    e = np.roll(p, -1, axis=0) - p
     length2 = np.einsum("ij,ij->i", e, e)
     keep = length2 > 1e-18
-    a, e, length2 = a[keep], e[keep], length2[keep]
-    rx = x[:, None] - a[None, :, 0]
-    ry = y[:, None] - a[None, :, 1]
-    t = np.clip((rx * e[None, :, 0] + ry * e[None, :, 1]) / length2[None, :], 0.0, 1.0)
-    dx = rx - t * e[None, :, 0]
-    dy = ry - t * e[None, :, 1]
-    dist = np.sqrt((dx * dx + dy * dy).min(axis=1))
-    # Outward normal of a counter-clockwise edge e is (e_y, −e_x): inside, every side is ≤ 0.
-    side = (rx * e[None, :, 1] - ry * e[None, :, 0]) / np.sqrt(length2)[None, :]
-    inside = (side <= 0).all(axis=1)
-    out: FloatArray = np.where(inside, -dist, dist)
+    d2: FloatArray | None = None
+    side: FloatArray | None = None
+    for (ax, ay), (ex, ey), l2 in zip(p[keep], e[keep], length2[keep], strict=True):
+        rx, ry = gx - ax, gy - ay
+        t = np.add.outer(rx * (ex / l2), ry * (ey / l2))  # where the nearest point lies on the edge
+        np.clip(t, 0.0, 1.0, out=t)
+        dx = rx[:, None] - t * ex
+        dy = ry[None, :] - t * ey
+        dx *= dx
+        dy *= dy
+        dx += dy
+        d2 = dx if d2 is None else np.minimum(d2, dx, out=d2)
+        length = math.sqrt(l2)
+        s = np.add.outer(rx * (ey / length), ry * (-ex / length))  # along the outward normal (e_y, −e_x)
+        side = s if side is None else np.maximum(side, s, out=side)
+    assert d2 is not None and side is not None
+    dist = np.sqrt(d2)
+    out: FloatArray = np.where(side <= 0, -dist, dist)
     return out
