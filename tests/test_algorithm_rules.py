@@ -50,7 +50,7 @@ from namo_edu.model import Obstacle, Pose, Push, PushOutcome, PushStatus, Scenar
 from namo_edu.planners import PlanResult, plan
 from namo_edu.polygon import AREA_EPS
 from namo_edu.push_search import Budget, ClearResult, PushSearch, SearchSettings, free_travel
-from namo_edu.rrt import RRTResult, interpolate, plan_path, shrink_scales, shrinking_rrt
+from namo_edu.rrt import RRTResult, interpolate, plan_path, se2_extend_fn, shrink_scales, shrinking_rrt
 from namo_edu.trace import SearchTrace, TraceNode
 
 SimulateFn = Callable[[WorldState, Push, BaseGeometry | None], PushOutcome]
@@ -656,8 +656,11 @@ def test_rrt_connect_grows_both_trees_and_swaps_them(seed: int) -> None:
     names, and only there (but for the meeting point, where CONNECT brings the other)."""
     start, goal = Pose(1.0, 1.0), Pose(9.0, 1.0)
     edges = RecordingEdgeFn(boxes_collision_fn(WALL))
+    # The default SE(2) fns given explicitly: the plain loop, one edge check per grow (the
+    # default run works EXTENDs out ahead in batches, and is tested to be this very run).
     res = plan_path(start, goal, collision_fn=boxes_collision_fn(WALL), bounds=(0.0, 0.0, 10.0, 10.0),
-                    rng=np.random.default_rng(seed), resolution=RES, max_iterations=3000, edge_fn=edges)
+                    rng=np.random.default_rng(seed), resolution=RES, max_iterations=3000, edge_fn=edges,
+                    extend_fn=se2_extend_fn(1.0, 1.0, RES))
     assert res.success, res.reason
     assert res.iterations > 1 and res.start_tree.n > 1 and res.goal_tree.n > 1
     check_rrt_run(res, start, goal, WALL)
