@@ -534,25 +534,26 @@ class _Run:
             self.look.grown(side, j)
         return ADVANCED, j
 
-    def connect(self, tree: Tree, q: NDArray[np.float64], first: tuple[int, bool] | None = None,
+    def connect(self, tree: Tree, q: NDArray[np.float64], first: _First | None = None,
                 ) -> tuple[str, int]:
         """CONNECT: edges from the node nearest ``q`` towards it, until it is reached or one collides.
 
-        ``first``: its nearest node and whether its first edge collides, worked out ahead.
+        ``first``: its nearest node, whether its first edge collides and the poses checked
+        there, worked out ahead.
         """
         self.events.append(("connect", self.side(tree)))
         return self.grow(tree, q, 0, first)
 
     def grow(self, tree: Tree, q: NDArray[np.float64], max_edges: int,
-             first: tuple[int, bool] | None = None) -> tuple[str, int]:
+             first: _First | None = None) -> tuple[str, int]:
         """Add the free edges of the stretch towards ``q``: the status and the last node's index.
 
         The whole stretch is checked in one go, edge by edge, stopping at the first pose in
         collision; every edge before it gets a node (EXTEND, ``max_edges`` 1, has one edge).
         """
         if first is not None:  # a CONNECT whose first edge was worked out ahead
-            i, collides = first
-            self.checks.count += self.look.per if self.look is not None else 0
+            i, collides, poses = first
+            self.checks.count += poses
             if collides:
                 return TRAPPED, -1
             s = self.extend_fn(tree.q[i], q, 0)
@@ -602,6 +603,9 @@ class _Run:
 #: An EXTEND worked out ahead: the nearest node, the new node, whether the edge collides,
 #: and the number of poses checked.
 _Known = tuple[int, NDArray[np.float64], bool, int]
+#: A CONNECT's first edge worked out ahead: the nearest node, whether the edge collides, and
+#: the number of poses checked.
+_First = tuple[int, bool, int]
 
 
 class _Steps:
@@ -713,11 +717,11 @@ class _Lookahead:
                 return None
         return int(e.near[k]), e.node[k], bool(e.hit[k]), self.per
 
-    def connection(self) -> tuple[int, bool] | None:
-        """The CONNECT's first edge of the iteration whose EXTEND was just taken: (nearest node, collides)."""
+    def connection(self) -> _First | None:
+        """The CONNECT's first edge of the iteration whose EXTEND was just taken, if worked out."""
         k, c = self.at, self.con
         if k < len(c.ok) and c.ok[k] and not c.stale[k]:
-            return int(c.near[k]), bool(c.hit[k])
+            return int(c.near[k]), bool(c.hit[k]), self.per
         return None
 
     def grown(self, side: int, first_new: int) -> None:
