@@ -37,7 +37,7 @@ from namo_edu.rrt import plan_path
 SETTINGS = [(0.18, 0.8), (0.37, 0.5), (0.43, 0.4), (0.49, 0.3)]  # (clutter, side scale)
 STEP = 1.0
 RESOLUTION = 0.1
-FIELD_STEP = 0.05
+FIELD_STEP = 0.1
 
 
 def ours(scene: scenarios.Scenario, scale: float, seed: int, budget: float) -> tuple[bool, float, float]:

@@ -183,10 +183,37 @@ def swept_body(poses: Iterable[Pose], robot: RobotSpec, scale: float = 1.0) -> B
     >>> swept_body([Pose(0.0, 0.0, 0.0), Pose(1.0, 0.0, 0.0)], RobotSpec()).area  # 5.5 × 2.25
     12.375
     """
+    return shapely.union_all(robot_bodies(poses, robot, scale))
+
+
+def robot_bodies(poses: Iterable[Pose], robot: RobotSpec, scale: float = 1.0) -> NDArray[np.object_]:
+    """The robot body at each of ``poses``, made all at once: :func:`robot_body` of each.
+
+    Every corner is computed as :func:`robot_body` computes it, so the polygons are the
+    same, bit for bit.
+
+    Parameters
+    ----------
+    poses
+        The poses.
+    robot
+        The body.
+    scale
+        Multiplies both sides of the body (1: full size).
+
+    Returns
+    -------
+    numpy.ndarray of shapely.Polygon
+        One polygon per pose, in order.
+
+    Examples
+    --------
+    >>> [b.area for b in robot_bodies([Pose(0.0, 0.0, 0.0), Pose(3.0, 1.0, 0.5)], RobotSpec())]
+    [10.125, 10.125]
+    """
     poses = list(poses)
     if not poses:
-        return shapely.union_all([])
-    # The corners of every body at once, each number as robot_body computes it.
+        return np.empty(0, dtype=object)
     hl, hw = robot.length * scale / 2.0, robot.width * scale / 2.0
     lx, ly = np.array([-hl, hl, hl, -hl]), np.array([-hw, -hw, hw, hw])
     c = np.array([math.cos(p.theta) for p in poses])[:, None]
@@ -194,7 +221,7 @@ def swept_body(poses: Iterable[Pose], robot: RobotSpec, scale: float = 1.0) -> B
     x0 = np.array([p.x for p in poses])[:, None]
     y0 = np.array([p.y for p in poses])[:, None]
     corners = np.stack([x0 + c * lx - s * ly, y0 + s * lx + c * ly], axis=-1)
-    return shapely.union_all(shapely.polygons(corners))
+    return np.asarray(shapely.polygons(corners))
 
 
 def overlap_area(a: BaseGeometry, b: BaseGeometry) -> float:
@@ -676,6 +703,20 @@ class CollisionChecker:
             return np.asarray(np.logical_or.reduceat(self._exact(q, hl, hw), starts))
         if self._field is None:
             self._field = ClearanceField(self._polys, self.room, self._field_step)
+        # A run that collides mostly does so at its last pose, deep inside an object: the
+        # last poses are read first, and only the other runs are read whole.
+        lengths = np.diff(np.append(starts, len(q)))
+        hit = self._field.classify(q[starts + lengths - 1], hl, hw, self.tol)[0]
+        rest = np.flatnonzero(~hit)
+        if rest.size:
+            hit[rest] = self._any_of_runs(q[np.repeat(~hit, lengths)], lengths[rest], hl, hw)
+        return hit
+
+    def _any_of_runs(self, q: FloatArray, lengths: NDArray[np.intp], hl: float, hw: float) -> BoolArray:
+        """Runs of ``lengths`` poses → any pose collides: the field first, the exact test
+        only for the poses it cannot settle in runs it does not know collide."""
+        assert self._field is not None
+        starts = np.cumsum(lengths) - lengths
         deep, todo = self._field.classify(q, hl, hw, self.tol)
         hit = np.asarray(np.logical_or.reduceat(deep, starts))
         if todo.size:

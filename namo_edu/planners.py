@@ -34,7 +34,7 @@ from shapely.geometry.base import BaseGeometry
 
 from .events import DepthRaised, FootprintSampled, PlanFinished, Pruned, ShrinkStep
 from .files import PLAN_FORMAT, obstacles_to_list, write_json_atomic
-from .geometry import CollisionChecker, overlapping, path_ends, straight_path, swept_body
+from .geometry import CollisionChecker, overlapping, path_ends, robot_bodies, straight_path, swept_body
 from .model import NamoError, PathSpec, Pose, Scenario, WorldState, rectangle
 from .placement import ConvolveFn, correlate, overlap_maps, sample_placements
 from .push_search import (
@@ -73,7 +73,7 @@ if TYPE_CHECKING:  # the planning layer loads pymunk only through the world modu
 PLANNERS = ("rrt", "straight", "mincol")
 FOOTPRINT_STEP = 0.1  # the swept body is the union of the body at poses this close (cm) ...
 FOOTPRINT_ANGLE = math.radians(2.0)  # ... and this close in heading
-FIELD_STEP = 0.05  # grid spacing (cm) of the clearance field behind RRT-Connect's collision checks
+FIELD_STEP = 0.1  # grid spacing (cm) of the clearance field behind RRT-Connect's collision checks
 
 
 class PlanError(NamoError):
@@ -957,15 +957,16 @@ def order_along(scenario: Scenario, state: WorldState, poses: list[Pose]) -> Cal
     callable
         Object name → pose index (``inf`` for an object no pose overlaps).
     """
-    bodies = [shapely.Polygon(rectangle(p, scenario.robot.length, scenario.robot.width)) for p in poses]
+    bodies = robot_bodies(poses, scenario.robot)
     tree = shapely.STRtree(bodies)
     cache: dict[str, float] = {}
 
     def key(name: str) -> float:
         if name not in cache:
             poly = shapely.Polygon(scenario.obstacle(name).placed(state.poses[scenario.index(name)]))
-            hits = [int(k) for k in tree.query(poly) if bodies[int(k)].intersection(poly).area > 0]
-            cache[name] = float(min(hits)) if hits else math.inf
+            near = np.sort(tree.query(poly))
+            hits = near[shapely.area(shapely.intersection(bodies[near], poly)) > 0]
+            cache[name] = float(hits[0]) if hits.size else math.inf
         return cache[name]
 
     return key

@@ -25,6 +25,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -608,6 +609,14 @@ _Known = tuple[int, NDArray[np.float64], bool, int]
 _First = tuple[int, bool, int]
 
 
+class _Edges(NamedTuple):
+    """Edges of a :class:`_Steps`' rows waiting for their check: the rows and their poses."""
+
+    steps: _Steps
+    rows: NDArray[np.intp]
+    poses: NDArray[np.float64]
+
+
 class _Steps:
     """One-step edges from a tree's node nearest each target towards it, and their checks.
 
@@ -621,27 +630,38 @@ class _Steps:
         self.near, self.best = np.zeros(n, dtype=np.intp), np.zeros(n)
         self.ok = np.zeros(n, dtype=bool)  # worked out (unless stale)
         self.stale = np.zeros(n, dtype=bool)  # a node added since is nearer: to work out again
+        self.known = np.zeros(n, dtype=bool)  # the nearest node (and its distance) is up to date
         self.node, self.hit = np.zeros((n, 3)), np.zeros(n, dtype=bool)
 
-    def redo(self, rows: NDArray[np.intp]) -> None:
-        """Work ``rows`` out afresh: the nearest node among all, the edge, the check."""
+    def redo(self, rows: NDArray[np.intp]) -> _Edges:
+        """Work ``rows`` out afresh: the nearest node among all (where not known) and the edge;
+        the edges' poses are returned, to be checked (:meth:`_Lookahead.check`)."""
+        if not rows.size:
+            return _Edges(self, rows, np.zeros((0, 3)))
         for side in (0, 1):
-            self._nearest(side, rows[self.sides[rows] == side])
+            self._nearest(side, rows[(self.sides[rows] == side) & ~self.known[rows]])
         self.stale[rows] = False
-        self.prepare(rows)
+        return self.edges(rows)
 
     def outdate(self, side: int, rows: NDArray[np.intp], first: int) -> None:
-        """Mark the ``rows`` (stepping from tree ``side``) to which one of its nodes from
-        ``first`` on is strictly nearer than their nearest: they are worked out again."""
+        """Mark the ``rows`` (stepping from tree ``side``, their nearest known) to which one
+        of its nodes from ``first`` on is strictly nearer than their nearest: that node is
+        their nearest now, and their edge is worked out again."""
         if rows.size:
-            best = self._distances(side, rows, first).min(axis=1)
-            self.stale[rows[best < self.best[rows]]] = True  # an older node wins a tie
+            d2 = self._distances(side, rows, first)
+            j = d2.argmin(axis=1)  # the first of equals; an older node wins a tie
+            best = d2[np.arange(len(rows)), j]
+            nearer = best < self.best[rows]
+            rows = rows[nearer]
+            self.near[rows], self.best[rows] = first + j[nearer], best[nearer]
+            self.stale[rows] = True
 
     def _nearest(self, side: int, rows: NDArray[np.intp]) -> None:
         if rows.size:
             d2 = self._distances(side, rows, 0)
             j = d2.argmin(axis=1)  # the first of equals, as Tree.nearest
             self.near[rows], self.best[rows] = j, d2[np.arange(len(rows)), j]
+            self.known[rows] = True
 
     def _distances(self, side: int, rows: NDArray[np.intp], first: int) -> NDArray[np.float64]:
         tree = self.look.trees[side]
@@ -651,8 +671,9 @@ class _Steps:
         d2: NDArray[np.float64] = np.einsum("ij,ij->i", flat, flat).reshape(len(rows), -1)
         return d2
 
-    def prepare(self, rows: NDArray[np.intp]) -> None:
-        """The one-step edges of ``rows`` from their nearest nodes, and their checks."""
+    def edges(self, rows: NDArray[np.intp]) -> _Edges:
+        """The one-step edges of ``rows`` from their nearest nodes: the rows that have one
+        (not reaching their target) and its poses to check, ``per`` a row."""
         look = self.look
         near_q = np.empty((len(rows), 3))
         for side in (0, 1):
@@ -670,7 +691,8 @@ class _Steps:
             node[:, 2] = se2.wrap(node[:, 2])
             self.node[rows] = node
             poses = near_q[:, None, :] + (look.local[None, :] / dist[:, None])[:, :, None] * d[:, None, :]
-            self.hit[rows] = look.any_fn(poses.reshape(-1, 3), look.per * np.arange(len(rows)))
+            return _Edges(self, rows, poses.reshape(-1, 3))
+        return _Edges(self, rows, np.zeros((0, 3)))
 
 
 class _Lookahead:
@@ -728,20 +750,38 @@ class _Lookahead:
         """Tree ``side`` gained nodes from index ``first_new``: outdate the later entries they are nearer."""
         later = slice(self.at + 1, None)
         for steps in (self.ext, self.con):
-            rows = np.flatnonzero(steps.ok[later] & ~steps.stale[later] & (steps.sides[later] == side))
+            rows = np.flatnonzero(steps.ok[later] & steps.known[later] & (steps.sides[later] == side))
             steps.outdate(side, self.at + 1 + rows, first_new)
+
+    def check(self, *parts: _Edges) -> None:
+        """The checks of the edges of ``parts``, all in one call."""
+        parts = tuple(p for p in parts if p.rows.size)
+        if not parts:
+            return
+        n = sum(len(p.rows) for p in parts)
+        poses = parts[0].poses if len(parts) == 1 else np.concatenate([p.poses for p in parts])
+        hit = self.any_fn(poses, self.per * np.arange(n))
+        at = 0
+        for p in parts:
+            p.steps.hit[p.rows] = hit[at: at + len(p.rows)]
+            at += len(p.rows)
 
     def _refresh(self, k: int) -> None:
         """Work out again the stale EXTEND entries from row ``k`` on, and the stale CONNECT
-        entries of the next ``window`` rows, in one pass each."""
+        entries of the next ``window`` rows, all checked in one call.
+
+        A CONNECT entry follows a free EXTEND, known only after the check: so the CONNECT
+        entries of the EXTEND entries worked out again here are made for every new node,
+        and dropped after the check where the EXTEND is trapped.
+        """
         e, c = self.ext, self.con
         rows = k + np.flatnonzero(e.stale[k:])
-        if rows.size:
-            e.redo(rows)
-            self._connections(rows)
-        rows = k + np.flatnonzero(c.stale[k: k + self.window])
-        if rows.size:
-            c.redo(rows)
+        ext = e.redo(rows)
+        self._connections(rows, ext.rows)
+        con = c.redo(k + np.flatnonzero(c.stale[k: k + self.window]))
+        self.check(ext, con)
+        trapped = ext.rows[e.hit[ext.rows]]
+        c.ok[trapped] = c.stale[trapped] = False  # a trapped EXTEND has no CONNECT
 
     def _fill(self, it: int) -> None:
         self.first = it
@@ -749,17 +789,17 @@ class _Lookahead:
         sides = (np.arange(it, it + len(q)) - 1) % 2
         self.ext, self.con = _Steps(self, q, sides), _Steps(self, np.zeros((len(q), 3)), 1 - sides)
         if len(q):
-            self.ext.redo(np.arange(len(q)))
-            self._connections(np.arange(len(q)))
+            rows = np.arange(len(q))
+            self.check(self.ext.redo(rows))
+            self._connections(rows, rows[self.ext.ok & ~self.ext.hit])
 
-    def _connections(self, rows: NDArray[np.intp]) -> None:
-        """The CONNECT entries of ``rows``, towards each free EXTEND's new node: set stale,
-        to be worked out ``window`` rows at a time as their iterations come."""
+    def _connections(self, rows: NDArray[np.intp], free: NDArray[np.intp]) -> None:
+        """The CONNECT entries of ``rows``: towards the new node of each of ``free``, set
+        stale, to be worked out ``window`` rows at a time as their iterations come."""
         e, c = self.ext, self.con
-        c.ok[rows] = c.stale[rows] = False
-        rows = rows[e.ok[rows] & ~e.hit[rows]]
-        c.targets[rows] = e.node[rows]
-        c.ok[rows] = c.stale[rows] = True
+        c.ok[rows] = c.stale[rows] = c.known[rows] = False
+        c.targets[free] = e.node[free]
+        c.ok[free] = c.stale[free] = True
 
 
 def _stretch(
@@ -895,24 +935,14 @@ def _first_free(
     """
     if not tries:
         return 0, 0
-    probes = [se2.interpolate(poses[i], poses[j], w, resolution, stride) for _, i, j in tries]
-    starts = np.cumsum([0] + [len(p) for p in probes[:-1]])
-    passed = set(np.flatnonzero(~checks.any_fn(np.concatenate(probes), starts)).tolist())
-    checked = 0
-    for k, (_, i, j) in enumerate(tries):
-        if k not in passed:
-            checked += _interpolated(poses[i], poses[j], w, resolution)
-            continue
-        edge = se2.interpolate(poses[i], poses[j], w, resolution)
-        checked += len(edge)
+    a, b = poses[[i for _, i, _ in tries]], poses[[j for _, _, j in tries]]
+    probes, starts, steps = se2.interpolate_many(a, b, w, resolution, stride)
+    counts = steps + 1  # the poses of each whole edge
+    for k in np.flatnonzero(~checks.any_fn(probes, starts)):
+        edge = se2.interpolate(a[k], b[k], w, resolution)
         if checks.edge_fn(edge, len(edge)) < 0:
-            return k, checked
-    return len(tries), checked
-
-
-def _interpolated(a: NDArray[np.float64], b: NDArray[np.float64], w: float, resolution: float) -> int:
-    """How many poses :func:`se2.interpolate` puts on the edge from ``a`` to ``b``."""
-    return max(1, math.ceil(se2.norm(se2.difference(a, b), w) / resolution)) + 1
+            return int(k), int(counts[: k + 1].sum())
+    return len(tries), int(counts.sum())
 
 
 @dataclass

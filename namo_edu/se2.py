@@ -185,9 +185,47 @@ def interpolate(
     >>> len(interpolate(np.array([0.0, 0.0, 3.0]), np.array([0.0, 0.0, -3.0]), 1.0, 0.1))
     4
     """
-    d = difference(a, b)
-    n = max(1, math.ceil(norm(d, w) / resolution))
-    t = (np.arange(0, n + 1, stride, dtype=np.float64) / n)[:, None]
-    out = a + t * d
+    return interpolate_many(a[None, :], b[None, :], w, resolution, stride)[0]
+
+
+def interpolate_many(
+    a: NDArray[np.float64], b: NDArray[np.float64], w: float, resolution: float, stride: int = 1,
+) -> tuple[NDArray[np.float64], NDArray[np.intp], NDArray[np.intp]]:
+    """:func:`interpolate` of many pairs of poses at once, one run of poses after another.
+
+    Parameters
+    ----------
+    a, b
+        ``(K, 3)`` poses: run ``k`` goes from ``a[k]`` to ``b[k]``.
+    w
+        The metric's weight on the heading difference (cm/rad).
+    resolution
+        The largest step in the metric.
+    stride
+        Keep every ``stride``-th pose of each run only (its first included).
+
+    Returns
+    -------
+    tuple
+        The poses of all runs, run after run; the index of each run's first pose; and the
+        number of steps of each run (``n``: its ``n + 1`` poses, before ``stride``, are
+        ``resolution`` or less apart).
+
+    Examples
+    --------
+    >>> b = np.array([[1.0, 0.0, 0.0], [0.0, 0.5, 0.0]])
+    >>> poses, starts, steps = interpolate_many(np.zeros((2, 3)), b, 1.0, 0.5)
+    >>> poses[:, :2].tolist(), starts.tolist(), steps.tolist()
+    ([[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [0.0, 0.0], [0.0, 0.5]], [0, 3], [2, 1])
+    """
+    d = b - a  # as difference() and norm() compute them, pair by pair
+    d[:, 2] = wrap(d[:, 2])
+    n = np.maximum(np.ceil(np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2 + (w * d[:, 2]) ** 2) / resolution), 1.0)
+    steps = n.astype(np.intp)
+    kept = steps // stride + 1
+    first = np.cumsum(kept) - kept
+    run = np.repeat(np.arange(len(kept)), kept)
+    t = ((np.arange(int(kept.sum())) - first[run]) * stride).astype(np.float64) / n[run]
+    out = a[run] + t[:, None] * d[run]
     out[:, 2] = wrap(out[:, 2])
-    return out
+    return out, first, steps

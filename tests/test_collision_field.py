@@ -10,6 +10,7 @@ import shapely
 
 from namo_edu import scenarios
 from namo_edu.geometry import ClearanceField, CollisionChecker
+from namo_edu.planners import FIELD_STEP  # the spacing the planners use
 from namo_edu.rrt import first_hit
 
 TOL = 1e-4  # cm: a pose whose answer flips when the body grows or shrinks by this is borderline
@@ -45,7 +46,7 @@ def _shapely_truth(scene: scenarios.Scenario, q: np.ndarray, length: float, widt
 def test_field_check_agrees_with_shapely_on_10000_poses_per_scale(clutter: float) -> None:
     """Zero disagreements with shapely beyond ±1e-4 cm, at every scale of the shrink ladder."""
     scene = scenarios.paper_room(clutter, 5, layout="scatter")
-    checker = CollisionChecker(scene, scene.initial_state(), field_step=0.05)
+    checker = CollisionChecker(scene, scene.initial_state(), field_step=FIELD_STEP)
     rng = np.random.default_rng(int(clutter * 100))
     x0, y0, x1, y1 = scene.room
     for scale in SCALES:
@@ -64,7 +65,7 @@ def test_field_answers_equal_the_exact_test_near_obstacles() -> None:
     scene = scenarios.paper_room(0.43, 1, layout="grid")
     state = scene.initial_state()
     exact = CollisionChecker(scene, state)
-    fast = CollisionChecker(scene, state, field_step=0.05)
+    fast = CollisionChecker(scene, state, field_step=FIELD_STEP)
     rng = np.random.default_rng(3)
     corners = np.array([p for poly in scene.polygons(state) for p in poly])
     base = corners[rng.integers(len(corners), size=20_000)]
@@ -77,7 +78,7 @@ def test_field_answers_equal_the_exact_test_near_obstacles() -> None:
 
 def test_first_hit_is_the_first_colliding_edge() -> None:
     scene = scenarios.paper_room(0.37, 2, layout="scatter")
-    checker = CollisionChecker(scene, scene.initial_state(), field_step=0.05)
+    checker = CollisionChecker(scene, scene.initial_state(), field_step=FIELD_STEP)
     rng = np.random.default_rng(0)
     x0, y0, x1, y1 = scene.room
     for _ in range(300):
@@ -103,7 +104,7 @@ def test_clearance_field_is_the_signed_distance() -> None:
     assert field.at(pts) == pytest.approx(want, abs=1e-9)
 
 
-@pytest.mark.parametrize("field_step", [0.05, None])
+@pytest.mark.parametrize("field_step", [FIELD_STEP, None])
 def test_any_hit_is_any_collision_of_each_run(field_step: float | None) -> None:
     """Runs of poses near the objects: True exactly where the exact test finds a colliding pose."""
     scene = scenarios.paper_room(0.43, 3, layout="scatter")

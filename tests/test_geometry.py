@@ -683,7 +683,7 @@ def test_shares_area_is_an_overlap_above_area_eps() -> None:
 
 def test_swept_body_is_the_union_of_the_bodies_bit_for_bit() -> None:
     """All corners at once give the very geometry of one robot_body per pose (footprints, region ids)."""
-    from namo_edu.geometry import robot_body, swept_body
+    from namo_edu.geometry import robot_bodies, robot_body, swept_body
     from namo_edu.model import Pose, RobotSpec
 
     rng = np.random.default_rng(0)
@@ -692,6 +692,8 @@ def test_swept_body_is_the_union_of_the_bodies_bit_for_bit() -> None:
         poses = [Pose(float(rng.uniform(0, 38)), float(rng.uniform(0, 19)), float(rng.uniform(-7, 7)))
                  for _ in range(n)]
         for scale in (1.0, 0.7):
-            want = shapely.union_all([robot_body(p, robot, scale) for p in poses])
+            bodies = [robot_body(p, robot, scale) for p in poses]
+            assert list(shapely.to_wkb(robot_bodies(poses, robot, scale))) == list(shapely.to_wkb(bodies))
+            want = shapely.union_all(bodies)
             assert shapely.to_wkb(swept_body(poses, robot, scale)) == shapely.to_wkb(want)
-    assert swept_body([], robot).is_empty
+    assert swept_body([], robot).is_empty and len(robot_bodies([], robot)) == 0

@@ -67,6 +67,22 @@ def test_interpolate_joins_the_poses_in_steps_at_most_the_resolution(xs: list[fl
     assert math.isclose(sum(steps), se2.distance(a, b, 2.0), rel_tol=1e-6, abs_tol=1e-9)
 
 
+def test_interpolate_many_is_interpolate_of_each_pair_bit_for_bit() -> None:
+    """The shortcut's probes: many edges made at once, each pose as one edge at a time makes it."""
+    rng = np.random.default_rng(3)
+    for stride in (1, 3, 8):
+        a, b = (rng.uniform([0.0, 0.0, -math.pi], [19.0, 38.0, math.pi], (40, 3)) for _ in range(2))
+        b[:5] = a[:5] + rng.uniform(-0.01, 0.01, (5, 3))  # edges shorter than one step
+        b[5] = a[5]  # no edge at all
+        poses, starts, steps = se2.interpolate_many(a, b, 2.25, 0.1, stride)
+        runs = np.split(poses, starts[1:])
+        for k in range(40):
+            one = se2.interpolate(a[k], b[k], 2.25, 0.1)
+            assert runs[k].tobytes() == one[::stride].tobytes()
+            assert steps[k] == len(one) - 1 == max(1, math.ceil(se2.distance(a[k], b[k], 2.25) / 0.1))
+        assert steps[5] == 1 and len(runs[5]) == (2 if stride == 1 else 1)  # a pose to itself: one step
+
+
 def test_the_zone_width_is_written_once() -> None:
     assert se2.ZONE == 2.0
     assert scenarios.ZONE is se2.ZONE and placement.ZONE is se2.ZONE and validate.ZONE is se2.ZONE
