@@ -673,6 +673,8 @@ class CollisionChecker:
         edges of many RRT-Connect tries, checked in one call. The same answer as
         :meth:`collides` on every pose, any per run; with a clearance field, the poses it
         cannot settle get the exact test only in runs it does not already know collide.
+        Of 16 runs or more, the field reads each run's last pose first (a colliding edge
+        mostly ends inside an object) and the runs that leaves open whole.
 
         Parameters
         ----------
@@ -703,9 +705,11 @@ class CollisionChecker:
             return np.asarray(np.logical_or.reduceat(self._exact(q, hl, hw), starts))
         if self._field is None:
             self._field = ClearanceField(self._polys, self.room, self._field_step)
-        # A run that collides mostly does so at its last pose, deep inside an object: the
-        # last poses are read first, and only the other runs are read whole.
         lengths = np.diff(np.append(starts, len(q)))
+        if len(starts) < 16:
+            return self._any_of_runs(q, lengths, hl, hw)
+        # A run that collides mostly does so at its last pose, deep inside an object: of
+        # many runs, the last poses are read first, and only the other runs are read whole.
         hit = self._field.classify(q[starts + lengths - 1], hl, hw, self.tol)[0]
         rest = np.flatnonzero(~hit)
         if rest.size:

@@ -682,7 +682,7 @@ class _Steps:
         d = self.targets[rows] - near_q  # as se2.difference, se2.norm and _stretch's one full step
         d[:, 2] = se2.wrap(d[:, 2])
         w = look.weight
-        dist = np.array([math.sqrt(a ** 2 + b ** 2 + (w * c) ** 2) for a, b, c in d.tolist()])
+        dist = np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2 + (w * d[:, 2]) ** 2)
         ok = dist > look.step + 1e-9  # an edge reaching its target is the loop's
         self.ok[rows] = ok
         rows, near_q, d, dist = rows[ok], near_q[ok], d[ok], dist[ok]

@@ -125,4 +125,6 @@ def test_any_hit_is_any_collision_of_each_run(field_step: float | None) -> None:
         length, width = scene.robot.length * scale, scene.robot.width * scale
         want = [bool(exact.collides(r, length, width).any()) for r in runs]
         assert checker.any_hit(poses, starts, length, width).tolist() == want
+        few = checker.any_hit(poses[: starts[10]], starts[:10], length, width)  # few runs: read whole at once
+        assert few.tolist() == want[:10]
         assert 0 < sum(want) < len(want)  # both answers occur
