@@ -31,13 +31,13 @@ import shapely
 from namo_edu import scenarios
 from namo_edu.geometry import CollisionChecker
 from namo_edu.model import Pose
+from namo_edu.planners import FIELD_STEP  # the planners' clearance field
 from namo_edu.polygon import rectangle
 from namo_edu.rrt import plan_path
 
 SETTINGS = [(0.18, 0.8), (0.37, 0.5), (0.43, 0.4), (0.49, 0.3)]  # (clutter, side scale)
 STEP = 1.0
 RESOLUTION = 0.1
-FIELD_STEP = 0.1
 
 
 def ours(scene: scenarios.Scenario, scale: float, seed: int, budget: float) -> tuple[bool, float, float]:
