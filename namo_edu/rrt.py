@@ -628,6 +628,7 @@ class _Steps:
         n = len(targets)
         self.look, self.targets, self.sides = look, targets, sides
         self.near, self.best = np.zeros(n, dtype=np.intp), np.zeros(n)
+        self.near_q = np.zeros((n, 3))  # the nearest node's pose
         self.ok = np.zeros(n, dtype=bool)  # worked out (unless stale)
         self.stale = np.zeros(n, dtype=bool)  # a node added since is nearer: to work out again
         self.known = np.zeros(n, dtype=bool)  # the nearest node (and its distance) is up to date
@@ -638,8 +639,10 @@ class _Steps:
         the edges' poses are returned, to be checked (:meth:`_Lookahead.check`)."""
         if not rows.size:
             return _Edges(self, rows, np.zeros((0, 3)))
-        for side in (0, 1):
-            self._nearest(side, rows[(self.sides[rows] == side) & ~self.known[rows]])
+        lost = rows[~self.known[rows]]
+        if lost.size:
+            for side in (0, 1):
+                self._nearest(side, lost[self.sides[lost] == side])
         self.stale[rows] = False
         return self.edges(rows)
 
@@ -652,8 +655,9 @@ class _Steps:
             j = d2.argmin(axis=1)  # the first of equals; an older node wins a tie
             best = d2[np.arange(len(rows)), j]
             nearer = best < self.best[rows]
-            rows = rows[nearer]
-            self.near[rows], self.best[rows] = first + j[nearer], best[nearer]
+            rows, j = rows[nearer], first + j[nearer]
+            self.near[rows], self.best[rows] = j, best[nearer]
+            self.near_q[rows] = self.look.trees[side].q[j]
             self.stale[rows] = True
 
     def _nearest(self, side: int, rows: NDArray[np.intp]) -> None:
@@ -661,6 +665,7 @@ class _Steps:
             d2 = self._distances(side, rows, 0)
             j = d2.argmin(axis=1)  # the first of equals, as Tree.nearest
             self.near[rows], self.best[rows] = j, d2[np.arange(len(rows)), j]
+            self.near_q[rows] = self.look.trees[side].q[j]
             self.known[rows] = True
 
     def _distances(self, side: int, rows: NDArray[np.intp], first: int) -> NDArray[np.float64]:
@@ -675,10 +680,7 @@ class _Steps:
         """The one-step edges of ``rows`` from their nearest nodes: the rows that have one
         (not reaching their target) and its poses to check, ``per`` a row."""
         look = self.look
-        near_q = np.empty((len(rows), 3))
-        for side in (0, 1):
-            mine = self.sides[rows] == side
-            near_q[mine] = look.trees[side].q[self.near[rows[mine]]]
+        near_q = self.near_q[rows]
         d = self.targets[rows] - near_q  # as se2.difference, se2.norm and _stretch's one full step
         d[:, 2] = se2.wrap(d[:, 2])
         w = look.weight
