@@ -899,16 +899,16 @@ class ClearanceField:
             the poses that need the exact test.
         """
         pts, n_disks, radius = self._body_points(hl, hw)
-        if math.hypot(hl, hw) > self.pad - 1.0:
+        if math.hypot(hl, hw) > self.pad - 1.0 or not len(q):
             return np.zeros(len(q), dtype=bool), np.arange(len(q))  # a body too large for the grid
         # Poses whose centre lies beyond the grid's pad go to the exact test; for the rest
         # every body point is on the grid, so node indices need no clipping.
         x0, y0, x1, y1 = self.room
-        lo, hi = q.min(axis=0), q.max(axis=0)
-        if lo[0] > x0 - 1.0 and lo[1] > y0 - 1.0 and hi[0] < x1 + 1.0 and hi[1] < y1 + 1.0:
+        x, y = q[:, 0], q[:, 1]
+        if x0 - 1.0 < x.min() and x.max() < x1 + 1.0 and y0 - 1.0 < y.min() and y.max() < y1 + 1.0:
             deep, free = self._settled(q, pts, n_disks, radius + self.margin + tol, tol)
             return deep, np.flatnonzero(~(deep | free))
-        on = (q[:, 0] > x0 - 1.0) & (q[:, 0] < x1 + 1.0) & (q[:, 1] > y0 - 1.0) & (q[:, 1] < y1 + 1.0)
+        on = (x > x0 - 1.0) & (x < x1 + 1.0) & (y > y0 - 1.0) & (y < y1 + 1.0)
         hit = np.zeros(len(q), dtype=bool)
         rows = np.flatnonzero(on)
         deep, free = self._settled(q[on], pts, n_disks, radius + self.margin + tol, tol)

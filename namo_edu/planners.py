@@ -852,7 +852,8 @@ def _mincol_candidates(
         shrink_steps = max(shrink_steps, first_rung)
         poses, fp = path_footprint(scenario, sh.path, waypoints=settings.footprint == "waypoints")
         on = search.overlap(start, search.region(fp))
-        area = sum(fp.intersection(shapely.Polygon(polys[scenario.index(o)])).area for o in on)
+        overlaps = shapely.intersection(fp, [shapely.Polygon(polys[scenario.index(o)]) for o in on])
+        area = sum(shapely.area(overlaps).tolist())  # added in order, as one at a time
         out.append(_Candidate(i, sh, q0, q1, poses, fp, on, area))
     out.sort(key=lambda c: (len(c.objects), c.area, c.index))
     return out, shrink_steps
