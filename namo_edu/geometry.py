@@ -503,6 +503,9 @@ def outside_distance(vertices: Sequence[Point], room: Room) -> float:
     return max([0.0] + [max(x0 - x, x - x1, y0 - y, y - y1) for x, y in vertices])
 
 
+FIELD_AFTER = 30  # calls a CollisionChecker answers exactly before it builds its clearance field
+
+
 class CollisionChecker:
     """Collision check of many robot rectangles at once against objects and walls.
 
@@ -524,11 +527,15 @@ class CollisionChecker:
     field_step
         Grid spacing (cm) of a **clearance field**, the broad phase for checkers that
         answer many calls (RRT-Connect's): the signed distance from each grid node to the
-        nearest object, built once, on the first call. A pose is then settled by the field
+        nearest object, built once, at the first call after ``field_after`` (a query
+        answered in fewer calls is quicker without it). A pose is then settled by the field
         alone where the body — covered by a few disks along its length — is clear of every
         object with a margin, or where a point of it lies deep inside one; only the poses
         in between get the separating-axis test, against the objects near them. The
         answers are the same as without the field. None: no field (one-off checks).
+    field_after
+        Calls answered by the exact test alone before the field is built (0: the first
+        call builds it).
 
     Examples
     --------
@@ -541,7 +548,7 @@ class CollisionChecker:
 
     def __init__(
         self, scenario: Scenario, state: WorldState, *, ignore: Iterable[str] = (), tol: float = 1e-9,
-        field_step: float | None = None,
+        field_step: float | None = None, field_after: int = FIELD_AFTER,
     ) -> None:
         skip = set(ignore)
         polys = [
@@ -572,6 +579,8 @@ class CollisionChecker:
         self._polys = polys
         self._field_step = field_step
         self._field: ClearanceField | None = None
+        self._field_after = field_after
+        self._unfielded = 0  # checks answered by the exact test alone, before the field is built
 
     def collides(self, poses: FloatArray, length: float, width: float) -> BoolArray:
         """``poses`` (N, 3) → (N,) booleans: the rectangle collides with an object or a wall.
@@ -595,14 +604,22 @@ class CollisionChecker:
         """
         q = np.asarray(poses, dtype=float).reshape(-1, 3)
         hl, hw = 0.5 * length, 0.5 * width
-        if self._field_step is None:
+        field = self._field_for_call()
+        if field is None:
             return self._exact(q, hl, hw)
-        if self._field is None:
-            self._field = ClearanceField(self._polys, self.room, self._field_step)
-        hit, todo = self._field.classify(q, hl, hw, self.tol)
+        hit, todo = field.classify(q, hl, hw, self.tol)
         if todo.size:
             hit[todo] = self._exact(q[todo], hl, hw)
         return hit
+
+    def _field_for_call(self) -> ClearanceField | None:
+        """The clearance field for this call, built at the first call after ``field_after``
+        (a query answered in fewer calls does not pay for it); None before, or without one."""
+        if self._field is None and self._field_step is not None:
+            self._unfielded += 1
+            if self._unfielded > self._field_after:
+                self._field = ClearanceField(self._polys, self.room, self._field_step)
+        return self._field
 
     def first_hit(self, poses: FloatArray, length: float, width: float, group: int = 1) -> int:
         """The first group of poses in which the rectangle collides, or −1 — RRT-Connect's edge check.
@@ -641,17 +658,16 @@ class CollisionChecker:
         q = np.asarray(poses, dtype=float).reshape(-1, 3)
         hl, hw = 0.5 * length, 0.5 * width
         n, i, chunk = len(q), 0, 2 * group
-        if self._field_step is not None and self._field is None:
-            self._field = ClearanceField(self._polys, self.room, self._field_step)
+        field = self._field_for_call()
         while i < n:
             j = min(n, i + chunk)
             part = q[i:j]
-            if self._field is None or self._verts.shape[0] == 0:
+            if field is None or self._verts.shape[0] == 0:
                 h = self._exact(part, hl, hw)
                 if h.any():
                     return (i + int(np.argmax(h))) // group
             else:
-                deep, todo = self._field.classify(part, hl, hw, self.tol)
+                deep, todo = field.classify(part, hl, hw, self.tol)
                 first = -1
                 if deep.any():
                     first = (i + int(deep.argmax())) // group
@@ -701,27 +717,26 @@ class CollisionChecker:
         """
         q = np.asarray(poses, dtype=float).reshape(-1, 3)
         hl, hw = 0.5 * length, 0.5 * width
-        if self._field_step is None:
+        field = self._field_for_call()
+        if field is None:
             return np.asarray(np.logical_or.reduceat(self._exact(q, hl, hw), starts))
-        if self._field is None:
-            self._field = ClearanceField(self._polys, self.room, self._field_step)
         lengths = np.diff(np.append(starts, len(q)))
         if len(starts) < 16:
-            return self._any_of_runs(q, lengths, hl, hw)
+            return self._any_of_runs(field, q, lengths, hl, hw)
         # A run that collides mostly does so at its last pose, deep inside an object: of
         # many runs, the last poses are read first, and only the other runs are read whole.
-        hit = self._field.classify(q[starts + lengths - 1], hl, hw, self.tol)[0]
+        hit = field.classify(q[starts + lengths - 1], hl, hw, self.tol)[0]
         rest = np.flatnonzero(~hit)
         if rest.size:
-            hit[rest] = self._any_of_runs(q[np.repeat(~hit, lengths)], lengths[rest], hl, hw)
+            hit[rest] = self._any_of_runs(field, q[np.repeat(~hit, lengths)], lengths[rest], hl, hw)
         return hit
 
-    def _any_of_runs(self, q: FloatArray, lengths: NDArray[np.intp], hl: float, hw: float) -> BoolArray:
+    def _any_of_runs(self, field: ClearanceField, q: FloatArray, lengths: NDArray[np.intp], hl: float,
+                     hw: float) -> BoolArray:
         """Runs of ``lengths`` poses → any pose collides: the field first, the exact test
         only for the poses it cannot settle in runs it does not know collide."""
-        assert self._field is not None
         starts = np.cumsum(lengths) - lengths
-        deep, todo = self._field.classify(q, hl, hw, self.tol)
+        deep, todo = field.classify(q, hl, hw, self.tol)
         hit = np.asarray(np.logical_or.reduceat(deep, starts))
         if todo.size:
             run = np.searchsorted(starts, todo, side="right") - 1

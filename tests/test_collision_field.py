@@ -46,7 +46,7 @@ def _shapely_truth(scene: scenarios.Scenario, q: np.ndarray, length: float, widt
 def test_field_check_agrees_with_shapely_on_10000_poses_per_scale(clutter: float) -> None:
     """Zero disagreements with shapely beyond ±1e-4 cm, at every scale of the shrink ladder."""
     scene = scenarios.paper_room(clutter, 5, layout="scatter")
-    checker = CollisionChecker(scene, scene.initial_state(), field_step=FIELD_STEP)
+    checker = CollisionChecker(scene, scene.initial_state(), field_step=FIELD_STEP, field_after=0)
     rng = np.random.default_rng(int(clutter * 100))
     x0, y0, x1, y1 = scene.room
     for scale in SCALES:
@@ -65,7 +65,7 @@ def test_field_answers_equal_the_exact_test_near_obstacles() -> None:
     scene = scenarios.paper_room(0.43, 1, layout="grid")
     state = scene.initial_state()
     exact = CollisionChecker(scene, state)
-    fast = CollisionChecker(scene, state, field_step=FIELD_STEP)
+    fast = CollisionChecker(scene, state, field_step=FIELD_STEP, field_after=0)
     rng = np.random.default_rng(3)
     corners = np.array([p for poly in scene.polygons(state) for p in poly])
     base = corners[rng.integers(len(corners), size=20_000)]
@@ -78,7 +78,7 @@ def test_field_answers_equal_the_exact_test_near_obstacles() -> None:
 
 def test_first_hit_is_the_first_colliding_edge() -> None:
     scene = scenarios.paper_room(0.37, 2, layout="scatter")
-    checker = CollisionChecker(scene, scene.initial_state(), field_step=FIELD_STEP)
+    checker = CollisionChecker(scene, scene.initial_state(), field_step=FIELD_STEP, field_after=0)
     rng = np.random.default_rng(0)
     x0, y0, x1, y1 = scene.room
     for _ in range(300):
@@ -110,7 +110,7 @@ def test_any_hit_is_any_collision_of_each_run(field_step: float | None) -> None:
     scene = scenarios.paper_room(0.43, 3, layout="scatter")
     state = scene.initial_state()
     exact = CollisionChecker(scene, state)
-    checker = CollisionChecker(scene, state, field_step=field_step)
+    checker = CollisionChecker(scene, state, field_step=field_step, field_after=0)
     rng = np.random.default_rng(11)
     corners = np.array([p for poly in scene.polygons(state) for p in poly])
     lengths = rng.integers(1, 30, size=400)
@@ -128,3 +128,19 @@ def test_any_hit_is_any_collision_of_each_run(field_step: float | None) -> None:
         few = checker.any_hit(poses[: starts[10]], starts[:10], length, width)  # few runs: read whole at once
         assert few.tolist() == want[:10]
         assert 0 < sum(want) < len(want)  # both answers occur
+
+
+def test_the_field_is_built_after_field_after_calls_and_changes_no_answer() -> None:
+    """A query answered in a few calls never builds the field; later calls read it, with the same answers."""
+    scene = scenarios.paper_room(0.43, 1, layout="grid")
+    state = scene.initial_state()
+    exact = CollisionChecker(scene, state)
+    lazy = CollisionChecker(scene, state, field_step=FIELD_STEP, field_after=3)
+    rng = np.random.default_rng(5)
+    x0, y0, x1, y1 = scene.room
+    built = []
+    for _ in range(6):
+        q = np.column_stack([rng.uniform(x0, x1, 300), rng.uniform(y0, y1, 300), rng.uniform(-3.2, 3.2, 300)])
+        assert lazy.collides(q, 4.5, 2.25).tolist() == exact.collides(q, 4.5, 2.25).tolist()
+        built.append(lazy._field is not None)
+    assert built == [False, False, False, True, True, True]
