@@ -649,7 +649,7 @@ class CollisionChecker:
         --------
         >>> from namo_edu import scenarios
         >>> scene = scenarios.fig3_scene()
-        >>> checker = CollisionChecker(scene, scene.initial_state(), field_step=0.05)
+        >>> checker = CollisionChecker(scene, scene.initial_state(), field_step=0.1, field_after=0)
         >>> line = np.array([[x, 4.0, 0.0] for x in np.arange(1.0, 9.0, 0.1)])
         >>> first = int(np.argmax(checker.collides(line, 1.0, 1.0)))
         >>> checker.first_hit(line, 1.0, 1.0, group=10), first // 10
@@ -710,7 +710,7 @@ class CollisionChecker:
         --------
         >>> from namo_edu import scenarios
         >>> scene = scenarios.fig3_scene()
-        >>> checker = CollisionChecker(scene, scene.initial_state(), field_step=0.05)
+        >>> checker = CollisionChecker(scene, scene.initial_state(), field_step=0.1, field_after=0)
         >>> edges = np.array([[x, 4.0, 0.0] for x in (1.5, 1.6, 5.0, 5.1)])
         >>> checker.any_hit(edges, np.array([0, 2]), 1.0, 1.0).tolist()  # the second edge runs into o13
         [False, True]
