@@ -23,7 +23,7 @@ from typing import Literal
 import numpy as np
 import shapely
 
-from .geometry import CollisionChecker
+from .geometry import CollisionChecker, robot_bodies
 from .model import Obstacle, Pose, Room, Scenario, ScenarioError, WorldState
 from .polygon import polygons_overlap, rectangle
 from .se2 import ZONE  # start/goal zones: the first and last 2 cm of x (Sec. III)
@@ -390,7 +390,7 @@ def _free_end_pose(
     if fallback:
         # No free body found: look around the poses that overlap least (free poses can be
         # rare, in small pockets); else the pose whose centre is free that overlaps least.
-        bodies = [shapely.Polygon(rectangle(Pose(*f), r.length, r.width)) for f in fallback]
+        bodies = robot_bodies([Pose(*f) for f in fallback], r)
         areas = shapely.area(shapely.intersection(bodies, objects))
         order = np.argsort(areas, kind="stable")
         for k in order[:50]:
