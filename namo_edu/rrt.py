@@ -646,35 +646,23 @@ class _Steps:
         self.stale[rows] = False
         return self.edges(rows)
 
-    def outdate(self, side: int, rows: NDArray[np.intp], first: int) -> None:
-        """Mark the ``rows`` (stepping from tree ``side``, their nearest known) to which one
-        of its nodes from ``first`` on is strictly nearer than their nearest: that node is
-        their nearest now, and their edge is worked out again."""
-        if rows.size:
-            d2 = self._distances(side, rows, first)
-            j = d2.argmin(axis=1)  # the first of equals; an older node wins a tie
-            best = d2[np.arange(len(rows)), j]
-            nearer = best < self.best[rows]
-            rows, j = rows[nearer], first + j[nearer]
-            self.near[rows], self.best[rows] = j, best[nearer]
-            self.near_q[rows] = self.look.trees[side].q[j]
-            self.stale[rows] = True
+    def outdate(self, side: int, rows: NDArray[np.intp], near: NDArray[np.intp], best: NDArray[np.float64],
+                ) -> None:
+        """Of the ``rows`` (stepping from tree ``side``, their nearest known), mark those to
+        which a new node, ``near`` at ``best``, is strictly nearer than their nearest: that
+        node is their nearest now, and their edge is worked out again."""
+        nearer = best < self.best[rows]  # an older node wins a tie
+        rows, j = rows[nearer], near[nearer]
+        self.near[rows], self.best[rows] = j, best[nearer]
+        self.near_q[rows] = self.look.trees[side].q[j]
+        self.stale[rows] = True
 
     def _nearest(self, side: int, rows: NDArray[np.intp]) -> None:
         if rows.size:
-            d2 = self._distances(side, rows, 0)
-            j = d2.argmin(axis=1)  # the first of equals, as Tree.nearest
-            self.near[rows], self.best[rows] = j, d2[np.arange(len(rows)), j]
+            j, best = self.look.nearest(side, self.targets[rows], 0)  # as Tree.nearest
+            self.near[rows], self.best[rows] = j, best
             self.near_q[rows] = self.look.trees[side].q[j]
             self.known[rows] = True
-
-    def _distances(self, side: int, rows: NDArray[np.intp], first: int) -> NDArray[np.float64]:
-        tree = self.look.trees[side]
-        d = tree.q[first: tree.n][None, :, :] - self.targets[rows][:, None, :]  # as se2.squared_distances
-        d[..., 2] = se2.wrap(d[..., 2]) * self.look.weight
-        flat = d.reshape(-1, 3)
-        d2: NDArray[np.float64] = np.einsum("ij,ij->i", flat, flat).reshape(len(rows), -1)
-        return d2
 
     def edges(self, rows: NDArray[np.intp]) -> _Edges:
         """The one-step edges of ``rows`` from their nearest nodes: the rows that have one
@@ -749,11 +737,34 @@ class _Lookahead:
         return None
 
     def grown(self, side: int, first_new: int) -> None:
-        """Tree ``side`` gained nodes from index ``first_new``: outdate the later entries they are nearer."""
-        later = slice(self.at + 1, None)
+        """Tree ``side`` gained nodes from index ``first_new``: outdate the later entries
+        (EXTEND and CONNECT, in one pass) they are nearer."""
+        k = self.at + 1
+        parts = []
         for steps in (self.ext, self.con):
-            rows = np.flatnonzero(steps.ok[later] & steps.known[later] & (steps.sides[later] == side))
-            steps.outdate(side, self.at + 1 + rows, first_new)
+            rows = k + np.flatnonzero(steps.ok[k:] & steps.known[k:] & (steps.sides[k:] == side))
+            if rows.size:
+                parts.append((steps, rows))
+        if not parts:
+            return
+        targets = [steps.targets[rows] for steps, rows in parts]
+        j, best = self.nearest(side, targets[0] if len(parts) == 1 else np.concatenate(targets), first_new)
+        at = 0
+        for steps, rows in parts:
+            steps.outdate(side, rows, j[at: at + len(rows)], best[at: at + len(rows)])
+            at += len(rows)
+
+    def nearest(self, side: int, targets: NDArray[np.float64], first: int,
+                ) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+        """The node of tree ``side`` from index ``first`` on nearest each target (the first
+        of equals), and its squared distance: each number as :meth:`Tree.nearest` computes it."""
+        tree = self.trees[side]
+        d = tree.q[first: tree.n][None, :, :] - targets[:, None, :]  # as se2.squared_distances
+        d[..., 2] = se2.wrap(d[..., 2]) * self.weight
+        flat = d.reshape(-1, 3)
+        d2 = np.einsum("ij,ij->i", flat, flat).reshape(len(targets), -1)
+        j = d2.argmin(axis=1)
+        return first + j, d2[np.arange(len(targets)), j]
 
     def check(self, *parts: _Edges) -> None:
         """The checks of the edges of ``parts``, all in one call."""
