@@ -669,10 +669,8 @@ class _Steps:
         (not reaching their target) and its poses to check, ``per`` a row."""
         look = self.look
         near_q = self.near_q[rows]
-        d = self.targets[rows] - near_q  # as se2.difference, se2.norm and _stretch's one full step
-        d[:, 2] = se2.wrap(d[:, 2])
-        w = look.weight
-        dist = np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2 + (w * d[:, 2]) ** 2)
+        d = se2.differences(near_q, self.targets[rows])  # as the default extend_fn's one full step
+        dist = se2.norms(d, look.weight)
         ok = dist > look.step + 1e-9  # an edge reaching its target is the loop's
         self.ok[rows] = ok
         rows, near_q, d, dist = rows[ok], near_q[ok], d[ok], dist[ok]

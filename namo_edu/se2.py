@@ -105,6 +105,52 @@ def norm(d: NDArray[np.float64], w: float) -> float:
     return math.sqrt(d[0] ** 2 + d[1] ** 2 + (w * d[2]) ** 2)
 
 
+def differences(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:func:`difference` row by row: ``b − a`` for ``(N, 3)`` poses, the same floats.
+
+    Parameters
+    ----------
+    a, b
+        ``(N, 3)`` poses.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(N, 3)`` rows ``(dx, dy, dθ)``, ``dθ`` in [−π, π).
+
+    Examples
+    --------
+    >>> differences(np.array([[0.0, 0.0, 3.0]]), np.array([[1.0, 0.0, -3.0]])).round(4).tolist()
+    [[1.0, 0.0, 0.2832]]
+    """
+    d = b - a
+    d[:, 2] = wrap(d[:, 2])
+    return d
+
+
+def norms(d: NDArray[np.float64], w: float) -> NDArray[np.float64]:
+    """:func:`norm` row by row, for ``(N, 3)`` differences: the same floats.
+
+    Parameters
+    ----------
+    d
+        Differences from :func:`differences`.
+    w
+        The weight on the heading (cm/rad).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(N,)`` lengths.
+
+    Examples
+    --------
+    >>> norms(np.array([[3.0, 0.0, 2.0], [0.0, 1.0, 0.0]]), 2.0).tolist()
+    [5.0, 1.0]
+    """
+    return np.asarray(np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2 + (w * d[:, 2]) ** 2))
+
+
 def distance(a: NDArray[np.float64], b: NDArray[np.float64], w: float) -> float:
     """The SE(2) distance √(dx² + dy² + (w·dθ)²) between two poses, the turn the short way.
 
@@ -218,9 +264,8 @@ def interpolate_many(
     >>> poses[:, :2].tolist(), starts.tolist(), steps.tolist()
     ([[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [0.0, 0.0], [0.0, 0.5]], [0, 3], [2, 1])
     """
-    d = b - a  # as difference() and norm() compute them, pair by pair
-    d[:, 2] = wrap(d[:, 2])
-    n = np.maximum(np.ceil(np.sqrt(d[:, 0] ** 2 + d[:, 1] ** 2 + (w * d[:, 2]) ** 2) / resolution), 1.0)
+    d = differences(a, b)
+    n = np.maximum(np.ceil(norms(d, w) / resolution), 1.0)
     steps = n.astype(np.intp)
     kept = steps // stride + 1
     first = np.cumsum(kept) - kept

@@ -10,6 +10,7 @@ import shapely
 
 from namo_edu import scenarios
 from namo_edu.geometry import ClearanceField, CollisionChecker
+from namo_edu.model import Scenario, WorldState
 from namo_edu.planners import FIELD_STEP  # the spacing the planners use
 from namo_edu.rrt import first_hit
 
@@ -60,12 +61,17 @@ def test_field_check_agrees_with_shapely_on_10000_poses_per_scale(clutter: float
         assert 0.05 < got.mean() < 0.999  # both answers occur: the test can fail either way
 
 
-def test_field_answers_equal_the_exact_test_near_obstacles() -> None:
-    """Poses sampled close to the objects, where the field must defer: same answers as without it."""
+def _exact_and_field(field_after: int) -> tuple[Scenario, WorldState, CollisionChecker, CollisionChecker]:
+    """A 43 % grid room, its start state, and a checker without and one with the planners' field."""
     scene = scenarios.paper_room(0.43, 1, layout="grid")
     state = scene.initial_state()
-    exact = CollisionChecker(scene, state)
-    fast = CollisionChecker(scene, state, field_step=FIELD_STEP, field_after=0)
+    fast = CollisionChecker(scene, state, field_step=FIELD_STEP, field_after=field_after)
+    return scene, state, CollisionChecker(scene, state), fast
+
+
+def test_field_answers_equal_the_exact_test_near_obstacles() -> None:
+    """Poses sampled close to the objects, where the field must defer: same answers as without it."""
+    scene, state, exact, fast = _exact_and_field(field_after=0)
     rng = np.random.default_rng(3)
     corners = np.array([p for poly in scene.polygons(state) for p in poly])
     base = corners[rng.integers(len(corners), size=20_000)]
@@ -132,15 +138,13 @@ def test_any_hit_is_any_collision_of_each_run(field_step: float | None) -> None:
 
 def test_the_field_is_built_after_field_after_calls_and_changes_no_answer() -> None:
     """A query answered in a few calls never builds the field; later calls read it, with the same answers."""
-    scene = scenarios.paper_room(0.43, 1, layout="grid")
-    state = scene.initial_state()
-    exact = CollisionChecker(scene, state)
-    lazy = CollisionChecker(scene, state, field_step=FIELD_STEP, field_after=3)
+    scene, _, exact, lazy = _exact_and_field(field_after=3)
     rng = np.random.default_rng(5)
     x0, y0, x1, y1 = scene.room
     built = []
     for _ in range(6):
         q = np.column_stack([rng.uniform(x0, x1, 300), rng.uniform(y0, y1, 300), rng.uniform(-3.2, 3.2, 300)])
-        assert lazy.collides(q, 4.5, 2.25).tolist() == exact.collides(q, 4.5, 2.25).tolist()
+        r = scene.robot
+        assert lazy.collides(q, r.length, r.width).tolist() == exact.collides(q, r.length, r.width).tolist()
         built.append(lazy._field is not None)
     assert built == [False, False, False, True, True, True]
