@@ -56,8 +56,22 @@ def wrap(a: float | NDArray[np.float64]) -> float | NDArray[np.float64]:
     [0.5, 0.5]
     """
     if isinstance(a, np.ndarray):
-        return (np.asarray(a, dtype=np.float64) + math.pi) % (2 * math.pi) - math.pi
-    return (float(a) + math.pi) % (2 * math.pi) - math.pi
+        x = np.asarray(a, dtype=np.float64) + math.pi
+        if x.size >= _FAST_WRAP and -_TAU <= x.min() and x.max() < 2 * _TAU:
+            # The same floats as ``x % 2π`` on [−2π, 4π), where it is one subtraction or one
+            # addition of 2π (the subtraction exact), several times faster on large arrays:
+            # the heading differences of a nearest-node search, all in (−2π, 2π).
+            x -= (x >= _TAU) * _TAU
+            x += (x < 0.0) * _TAU
+            x -= math.pi
+            return x
+        return x % _TAU - math.pi
+    return (float(a) + math.pi) % _TAU - math.pi
+
+
+_TAU = 2 * math.pi
+#: Arrays at least this long are wrapped by comparisons (below it, ``%`` costs no more).
+_FAST_WRAP = 2048
 
 
 def difference(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -42,6 +42,20 @@ def test_wrap_maps_a_grid_of_angles_into_minus_pi_to_pi_as_the_old_formula_did()
     assert isinstance(se2.wrap(1.0), float)
 
 
+def test_wrap_of_a_long_array_of_heading_differences_is_the_old_formula_bit_for_bit() -> None:
+    # Heading differences of two wrapped angles lie in (−2π, 2π): an array this long takes
+    # wrap's comparison path, which must give the very floats of the % formula.
+    rng = np.random.default_rng(3)
+    k = np.array([-1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5]) * 2 * math.pi
+    special = np.concatenate([k, np.nextafter(k, np.inf), np.nextafter(k, -np.inf)])
+    a = np.concatenate([rng.uniform(-math.pi, math.pi, 6000) - rng.uniform(-math.pi, math.pi, 6000),
+                        special[(special > -2 * math.pi) & (special < 2 * math.pi)]])
+    assert len(a) >= se2._FAST_WRAP
+    w = se2.wrap(a)
+    assert np.array_equal(w.view(np.int64), np.array([old_wrap(float(x)) for x in a]).view(np.int64))
+    assert se2.wrap(a[:6000].reshape(-1, 2)).shape == (3000, 2)
+
+
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.floats(-100.0, 100.0), min_size=6, max_size=6), st.floats(0.1, 5.0))
 def test_the_metric_is_symmetric_and_turns_the_short_way(xs: list[float], w: float) -> None:
