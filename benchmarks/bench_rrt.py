@@ -2,9 +2,9 @@
 
 The paper used OMPL; namo_edu writes RRT-Connect itself. Both plan the same SE(2) queries
 — paper rooms, the body scaled so that its start and goal are free — with the same range
-(1 cm), the same edge-checking resolution and the same time budget. Ours runs as the
-planners run it: the clearance-field check, whole stretches at once, EXTENDs worked out
-ahead in batches (design §2.2). OMPL runs twice: with
+(1) and edge-checking resolution (0.1) in their metric, and the same time budget. Ours
+runs as the planners run it: the clearance-field check, whole stretches at once, EXTENDs
+worked out ahead in batches (design §2.2). OMPL runs twice: with
 the shapely check a user would write (prepared room and obstacle union), and with our
 fastest single-pose check (:meth:`CollisionChecker.collides` on one pose, clearance field
 first), so the race is the planners' and not the checkers'. The figures are medians over
@@ -14,8 +14,16 @@ the queries, measured in the same run:
 * successes within the budget, ours vs OMPL's (target ≥);
 * collision checks per second for all three.
 
+The metrics differ. Ours is √(dx² + dy² + (w·dθ)²) with w the robot's half-length
+(2.25 cm/rad); OMPL's SE(2) space sums ‖(dx, dy)‖ + 0.5·|dθ|. So OMPL's range and
+resolution allow a turn 4.5 times as large: its edges turn up to 2 rad and it checks a
+turning edge at a pose every 0.2 rad, where ours checks every 0.044 rad. ``--metric ours``
+adds a third OMPL race, with the shapely check and the heading weighted by w
+(‖(dx, dy)‖ + w·|dθ|, the nearest OMPL's SE(2) space comes to ours), where a range of 1
+and a resolution of 0.1 mean about what they mean for ours.
+
 Needs the optional extra: ``pip install -e '.[bench]'`` (OMPL 2.0.1).
-Run: ``python benchmarks/bench_rrt.py [--seeds 10] [--budget 5]``.
+Run: ``python benchmarks/bench_rrt.py [--seeds 10] [--budget 5] [--metric ours]``.
 """
 
 from __future__ import annotations
@@ -38,6 +46,7 @@ from namo_edu.rrt import plan_path
 SETTINGS = [(0.18, 0.8), (0.37, 0.5), (0.43, 0.4), (0.49, 0.3)]  # (clutter, side scale)
 STEP = 1.0
 RESOLUTION = 0.1
+NAMES = ("ours", "OMPL+shapely", "OMPL+our check", "OMPL+shapely, our metric")
 
 
 def ours(scene: scenarios.Scenario, scale: float, seed: int, budget: float) -> tuple[bool, float, float]:
@@ -55,7 +64,9 @@ def ours(scene: scenarios.Scenario, scale: float, seed: int, budget: float) -> t
 
 def ompl(
     scene: scenarios.Scenario, scale: float, seed: int, budget: float, checker: str = "shapely",
+    turn_weight: float | None = None,
 ) -> tuple[bool, float, float]:
+    """OMPL's RRTConnect on the query; ``turn_weight``: the SO(2) part's weight (OMPL's 0.5 if None)."""
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
@@ -70,6 +81,8 @@ def ompl(
     bounds.setLow(1, y0)
     bounds.setHigh(1, y1)
     space.setBounds(bounds)
+    if turn_weight is not None:
+        space.setSubspaceWeight(1, turn_weight)  # the maximum extent, hence the resolution, follows
     setup = og.SimpleSetup(space)
     room = shapely.box(x0, y0, x1, y1)
     obstacles = shapely.union_all([shapely.Polygon(o.vertices) for o in scene.obstacles])
@@ -116,8 +129,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--budget", type=float, default=5.0, help="seconds per query")
+    ap.add_argument("--metric", choices=("ompl", "ours"), default="ompl",
+                    help="'ours': also race OMPL (shapely check) with the heading weighted as in ours")
     args = ap.parse_args()
-    rows = []
+    Run = tuple[bool, float, float]  # solved, seconds, collision checks per second
+    rows: list[list[Run]] = []  # per query: ours, then each OMPL race
     for clutter, scale in SETTINGS:
         for seed in range(args.seeds):
             scene = scenarios.paper_room(clutter, seed, layout="grid")
@@ -125,23 +141,27 @@ def main() -> None:
             ends = np.array([scene.start.as_list(), scene.goal.as_list()])
             if ch.collides(ends, scene.robot.length * scale, scene.robot.width * scale).any():
                 continue  # not a query: the start or goal collides at this scale
-            a = ours(scene, scale, seed, args.budget)
-            b = ompl(scene, scale, seed, args.budget)
-            c = ompl(scene, scale, seed, args.budget, checker="ours")
-            rows.append((clutter, a, b, c))
-            print(f"  {clutter:.0%} seed {seed}: ours {a[0]} {a[1]:.3f} s, OMPL+shapely {b[0]} {b[1]:.3f} s, "
-                  f"OMPL+our check {c[0]} {c[1]:.3f} s", flush=True)
+            runs = [ours(scene, scale, seed, args.budget), ompl(scene, scale, seed, args.budget),
+                    ompl(scene, scale, seed, args.budget, checker="ours")]
+            if args.metric == "ours":
+                runs.append(ompl(scene, scale, seed, args.budget, turn_weight=scene.robot.length / 2))
+            rows.append(runs)
+            said = ", ".join(f"{n} {r[0]} {r[1]:.3f} s" for n, r in zip(NAMES, runs, strict=False))
+            print(f"  {clutter:.0%} seed {seed}: {said}", flush=True)
     print(f"queries: {len(rows)}")
-    for k, name in ((2, "OMPL with a shapely check"), (3, "OMPL with our single-pose check")):
-        both = [(r[1][1], r[k][1]) for r in rows if r[1][0] and r[k][0]]
+    races = [(1, "OMPL with a shapely check"), (2, "OMPL with our single-pose check")]
+    if args.metric == "ours":
+        races.append((3, "OMPL with a shapely check and our metric's heading weight"))
+    for k, name in races:
+        both = [(r[0][1], r[k][1]) for r in rows if r[0][0] and r[k][0]]
         ratios = [x / y for x, y in both]
         med = statistics.median(ratios) if ratios else math.nan
         print(f"vs {name}: on the {len(both)} queries both solve, median time ratio ours/OMPL {med:.3f} "
-              f"(target <= 0.15); successes within {args.budget:g} s: ours {sum(r[1][0] for r in rows)}, "
+              f"(target <= 0.15); successes within {args.budget:g} s: ours {sum(r[0][0] for r in rows)}, "
               f"OMPL {sum(r[k][0] for r in rows)} (target: ours >= OMPL)")
     print("collision checks per second (median): "
           + ", ".join(f"{n} {statistics.median(r[k][2] for r in rows):,.0f}"
-                      for k, n in ((1, "ours"), (2, "OMPL+shapely"), (3, "OMPL+our check"))))
+                      for k, n in enumerate(NAMES[: len(rows[0]) if rows else 0])))
 
 
 if __name__ == "__main__":
