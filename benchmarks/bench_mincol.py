@@ -4,7 +4,7 @@ Every figure is measured in this run, the baseline's too (these machines are noi
 baseline commit's ``namo_edu`` is unpacked into a temporary folder (``git archive``) and
 both versions plan the same queries — paper rooms at 43 % clutter, paper parameters,
 seeds 0 … N−1, both layouts — one query at a time, alternating, each in its own worker
-process. Reported:
+process, whose clock starts once every module is imported. Reported:
 
 1. the median time per ``mincol`` plan of each version, the ratio of the medians and the
    median of the per-query ratios (target ≤ 0.25), and the success counts of both;
@@ -37,7 +37,10 @@ BASELINE = "12095a78724831e47d6fada739d02e421f8ac8eb"  # before the clearance fi
 
 def worker(clutter: float, layout: str, seed: int) -> dict[str, float | bool | int]:
     """Plan one query with whichever ``namo_edu`` is first on the path; time the edge checks."""
-    from namo_edu import geometry, scenarios
+    # Every module a plan uses is imported before the clock starts: the planners import the
+    # physics (and pymunk, about 45 ms) at their first push, once per process, and a table
+    # trial, one of many in a worker, does not pay it.
+    from namo_edu import geometry, physics, scenarios  # noqa: F401
     from namo_edu.planners import plan
 
     spent = {"t": 0.0, "poses": 0, "calls": 0}

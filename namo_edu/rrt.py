@@ -687,9 +687,10 @@ class _Lookahead:
     """EXTENDs and CONNECTs worked out ahead, a batch of iterations in one numpy pass (the same search).
 
     In a cluttered room most EXTENDs are trapped and leave both trees as they were, and a
-    CONNECT mostly stops at its first edge. So for the next ``size`` iterations at once, from
-    samples already drawn, the node nearest each sample, the one-step edge towards it and
-    that edge's check are computed; where that EXTEND would be free, the CONNECT's first
+    CONNECT mostly stops at its first edge. So for the next iterations at once (8 in the
+    first batch, twice as many in each next one, up to ``size``), from samples already
+    drawn, the node nearest each sample, the one-step edge towards it and that edge's check
+    are computed; where that EXTEND would be free, the CONNECT's first
     edge too (from the other tree's node nearest the new node; ``window`` rows ahead, as
     these go stale fast). An iteration takes its entries only while they still hold:
     whenever a tree gains nodes, the later entries stepping from that tree are compared with
@@ -705,6 +706,8 @@ class _Lookahead:
                  weight: float, step: float, resolution: float, size: int = 64) -> None:
         self.trees, self.sample_fn, self.any_fn = trees, sample_fn, any_fn
         self.weight, self.step, self.size = weight, step, size
+        self.batch = min(8, size)  # the first batch is small (an easy query needs a few
+        # iterations), and each next one twice as large, up to ``size``
         self.per = max(1, math.ceil(step / resolution - 1e-9))
         self.local = _local_steps(step, self.per)
         self.first, self.at = 0, 0
@@ -796,10 +799,11 @@ class _Lookahead:
 
     def _fill(self, it: int) -> None:
         self.first = it
-        q = self.sample_fn.peek(self.size)
+        q = self.sample_fn.peek(self.batch)
         sides = (np.arange(it, it + len(q)) - 1) % 2
         self.ext, self.con = _Steps(self, q, sides), _Steps(self, np.zeros((len(q), 3)), 1 - sides)
         if len(q):
+            self.batch = min(2 * self.batch, self.size)
             rows = np.arange(len(q))
             self.check(self.ext.redo(rows))
             self._connections(rows, rows[self.ext.ok & ~self.ext.hit])
