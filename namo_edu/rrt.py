@@ -919,11 +919,9 @@ def _shortcut(
     done, batch = 0, 4
     while done < attempts and len(poses) >= 3:
         n, state = len(poses), rng.bit_generator.state
-        tries = []  # (try number in the batch, i, j)
-        for a in range(min(batch, attempts - done)):
-            i, j = sorted(rng.choice(n, size=2, replace=False))
-            if j - i >= 2:
-                tries.append((a, i, j))
+        lo, hi = _pairs(rng, n, min(batch, attempts - done))
+        pairs = enumerate(zip(lo.tolist(), hi.tolist(), strict=True))
+        tries = [(a, i, j) for a, (i, j) in pairs if j - i >= 2]  # (try number in the batch, i, j)
         first, checked = _first_free(checks, poses, tries, w, resolution)
         checks.count += checked
         if first == len(tries):
@@ -931,11 +929,26 @@ def _shortcut(
             continue
         a, i, j = tries[first]
         rng.bit_generator.state = state  # wind back: draw the batch up to the shortcut again
-        for _ in range(a + 1):
-            rng.choice(n, size=2, replace=False)
+        _pairs(rng, n, a + 1)
         poses = np.concatenate([poses[: i + 1], poses[j:]])
         done, batch = done + a + 1, 4
     return poses
+
+
+def _pairs(rng: np.random.Generator, n: int, k: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """``k`` pairs of distinct indices of ``range(n)``, each sorted: the draws of ``k`` calls of
+    ``sorted(rng.choice(n, size=2, replace=False))``, in one call of the generator.
+
+    For two of ``n`` without replacement, ``Generator.choice`` runs Floyd's algorithm: one
+    index uniform in [0, n − 2], one in [0, n − 1] (taken as n − 1 if it equals the first),
+    then one draw to shuffle the pair, which sorting undoes. The same three bounded draws,
+    made for every pair at once, leave the generator where the calls would
+    (``tests/test_rrt.py`` checks both, bit for bit), at a fraction of the cost.
+    """
+    v = rng.integers(0, np.tile(np.array([n - 2, n - 1, 1]), k), endpoint=True).reshape(k, 3)
+    a, b = v[:, 0], v[:, 1]
+    b = np.where(b == a, n - 1, b)
+    return np.minimum(a, b), np.maximum(a, b)
 
 
 def _first_free(

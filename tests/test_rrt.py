@@ -281,3 +281,20 @@ def test_extends_worked_out_ahead_change_nothing(
         assert ta.n == tb.n
         assert np.array_equal(ta.q[: ta.n], tb.q[: tb.n])
         assert np.array_equal(ta.parent[: ta.n], tb.parent[: tb.n])
+
+
+@pytest.mark.parametrize("n", [3, 4, 7, 100, 1000, 20_000])
+def test_shortcut_pairs_are_generator_choice_draws_bit_for_bit(n: int) -> None:
+    """The shortcut's pairs, drawn all at once: the pairs of ``choice(n, 2, replace=False)``, one
+    call per pair, sorted, with the generator left in the same state (plans depend on both)."""
+    from namo_edu.rrt import _pairs
+
+    for seed in range(20):
+        one, many = np.random.default_rng(seed), np.random.default_rng(seed)
+        one.random(seed % 3)  # start anywhere in the stream (each k after an odd k starts mid-draw)
+        many.random(seed % 3)
+        for k in (1, 4, 64):
+            expected = [sorted(one.choice(n, size=2, replace=False).tolist()) for _ in range(k)]
+            lo, hi = _pairs(many, n, k)
+            assert [[i, j] for i, j in zip(lo.tolist(), hi.tolist(), strict=True)] == expected
+            assert many.bit_generator.state == one.bit_generator.state
