@@ -112,8 +112,8 @@ def main() -> None:
         ratios = [n / b for n, b in zip(nt, bt, strict=True)]
         print(f"\n{label}: median per plan: baseline {statistics.median(bt):.2f} s,"
               f" now {statistics.median(nt):.2f} s;"
-              f" ratio of medians {statistics.median(nt) / statistics.median(bt):.2f},"
-              f" median of per-query ratios {statistics.median(ratios):.2f} (target ≤ 0.25)")
+              f" ratio of medians {statistics.median(nt) / statistics.median(bt):.3f},"
+              f" median of per-query ratios {statistics.median(ratios):.3f} (target ≤ 0.25)")
         print(f"  successes: baseline {sum(bool(r[2]['success']) for r in sel)}/{len(sel)},"
               f" now {sum(bool(r[3]['success']) for r in sel)}/{len(sel)}")
         for who, k in (("baseline", 2), ("now", 3)):
