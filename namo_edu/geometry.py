@@ -626,7 +626,8 @@ class CollisionChecker:
 
         ``poses`` are the checked poses of consecutive edges, ``group`` per edge (a last,
         shorter edge may follow). The poses are checked in growing chunks, stopping at the
-        first chunk with a collision; with a clearance field, a pose the field cannot settle
+        first chunk with a collision (the first chunk is two edges, or before the field is
+        built :data:`EXACT_CHUNK` poses); with a clearance field, a pose the field cannot settle
         gets the exact test only if it comes before the first edge the field already knows
         collides. Same answer as :meth:`collides` on every pose.
 
@@ -657,8 +658,10 @@ class CollisionChecker:
         """
         q = np.asarray(poses, dtype=float).reshape(-1, 3)
         hl, hw = 0.5 * length, 0.5 * width
-        n, i, chunk = len(q), 0, 2 * group
         field = self._field_for_call()
+        # Without the field, one more call of the exact test costs as much as a hundred
+        # poses or so more in a call: its first chunk is larger.
+        n, i, chunk = len(q), 0, 2 * group if field is not None else max(2 * group, EXACT_CHUNK)
         while i < n:
             j = min(n, i + chunk)
             part = q[i:j]
@@ -792,6 +795,7 @@ class CollisionChecker:
         return collide
 
 
+EXACT_CHUNK = 256  # the poses first_hit gives the exact test at once when there is no field
 DISK_SPACING = 0.75  # cm between the centres of the disks that cover a body (free test)
 EDGE_SPACING = 0.5  # cm between the points of a body's edge read for deep contacts
 

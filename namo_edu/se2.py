@@ -57,7 +57,7 @@ def wrap(a: float | NDArray[np.float64]) -> float | NDArray[np.float64]:
     """
     if isinstance(a, np.ndarray):
         x = np.asarray(a, dtype=np.float64) + math.pi
-        if x.size >= _FAST_WRAP and -_TAU <= x.min() and x.max() < 2 * _TAU:
+        if x.size >= _FAST_WRAP and x.min() >= -_TAU and x.max() < 2 * _TAU:
             # The same floats as ``x % 2π`` on [−2π, 4π), where it is one subtraction or one
             # addition of 2π (the subtraction exact), several times faster on large arrays:
             # the heading differences of a nearest-node search, all in (−2π, 2π).
