@@ -760,10 +760,7 @@ class _Lookahead:
         """The node of tree ``side`` from index ``first`` on nearest each target (the first
         of equals), and its squared distance: each number as :meth:`Tree.nearest` computes it."""
         tree = self.trees[side]
-        d = tree.q[first: tree.n][None, :, :] - targets[:, None, :]  # as se2.squared_distances
-        d[..., 2] = se2.wrap(d[..., 2]) * self.weight
-        flat = d.reshape(-1, 3)
-        d2 = np.einsum("ij,ij->i", flat, flat).reshape(len(targets), -1)
+        d2 = se2.squared_distances(tree.q[first: tree.n], targets[:, None, :], self.weight)
         j = d2.argmin(axis=1)
         return first + j, d2[np.arange(len(targets)), j]
 

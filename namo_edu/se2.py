@@ -195,23 +195,29 @@ def squared_distances(qs: NDArray[np.float64], q: NDArray[np.float64], w: float)
     qs
         ``(N, 3)`` poses.
     q
-        A pose ``(x, y, theta)``.
+        A pose ``(x, y, theta)``; or ``(M, 1, 3)`` poses, for the distances to each of them
+        at once (each row the very floats of its own call).
     w
         The weight on the heading (cm/rad).
 
     Returns
     -------
     numpy.ndarray
-        ``(N,)`` values ``dx² + dy² + (w·dθ)²``; their square roots are the distances.
+        ``(N,)`` values ``dx² + dy² + (w·dθ)²``, or ``(M, N)``; their square roots are the
+        distances.
 
     Examples
     --------
     >>> squared_distances(np.array([[3.0, 0.0, 0.0], [0.0, 0.0, 1.0]]), np.zeros(3), 2.0).tolist()
     [9.0, 4.0]
+    >>> two = np.array([[[0.0, 0.0, 0.0]], [[3.0, 4.0, 0.0]]])  # (2, 1, 3): two poses at once
+    >>> squared_distances(np.array([[3.0, 0.0, 0.0]]), two, 2.0).tolist()
+    [[9.0], [16.0]]
     """
     d = qs - q
-    d[:, 2] = wrap(d[:, 2]) * w
-    return np.asarray(np.einsum("ij,ij->i", d, d), dtype=np.float64)
+    d[..., 2] = wrap(d[..., 2]) * w
+    flat = d.reshape(-1, 3)
+    return np.asarray(np.einsum("ij,ij->i", flat, flat), dtype=np.float64).reshape(d.shape[:-1])
 
 
 def interpolate(
