@@ -570,12 +570,20 @@ class CollisionChecker:
         normals = np.divide(normals, norm, out=np.zeros_like(normals), where=norm > 0)
         proj = np.einsum("mkd,mjd->mkj", normals, verts)  # (m, k axes, k verts)
         self._verts = verts
-        self._normals = normals
         zero = norm[..., 0] == 0
-        self._nmin = np.where(zero, -np.inf, proj.min(axis=2))
-        self._nmax = np.where(zero, np.inf, proj.max(axis=2))
+        # What the exact test gathers per (pose, object) pair, in one take: for each vertex
+        # k, its x and y, the normal of edge k, and the polygon's extent along that normal
+        # with the tolerance in (max − tol, min + tol; ±inf for a zero edge). Vertex-major,
+        # (6, k, m), so that the gathered rows are long and every reduction over the
+        # vertices runs along them.
+        self._objects = np.ascontiguousarray(np.stack([
+            verts[..., 0], verts[..., 1], normals[..., 0], normals[..., 1],
+            np.where(zero, np.inf, proj.max(axis=2) - tol), np.where(zero, -np.inf, proj.min(axis=2) + tol),
+        ]).transpose(0, 2, 1))
         self._center = verts.mean(axis=1)
+        self._cx, self._cy = self._center[:, 0].copy(), self._center[:, 1].copy()
         self._radius = np.linalg.norm(verts - self._center[:, None, :], axis=-1).max(axis=1)
+        self._reach2: dict[tuple[float, float], FloatArray] = {}
         self._polys = polys
         self._field_step = field_step
         self._field: ClearanceField | None = None
@@ -752,45 +760,55 @@ class CollisionChecker:
     def _exact(self, q: FloatArray, hl: float, hw: float) -> BoolArray:
         """The walls and the separating-axis test, for every pose of ``q``."""
         c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
-        ex = hl * np.abs(c) + hw * np.abs(s)
-        ey = hl * np.abs(s) + hw * np.abs(c)
+        ac, as_ = np.abs(c), np.abs(s)
+        ex = hl * ac + hw * as_
+        ey = hl * as_ + hw * ac
+        x, y = q[:, 0], q[:, 1]
         x0, y0, x1, y1 = self.room
         tol = self.tol
-        hit: BoolArray = (q[:, 0] - ex < x0 - tol) | (q[:, 0] + ex > x1 + tol)
-        hit |= (q[:, 1] - ey < y0 - tol) | (q[:, 1] + ey > y1 + tol)
+        hit: BoolArray = (x - ex < x0 - tol) | (x + ex > x1 + tol)
+        hit |= (y - ey < y0 - tol) | (y + ey > y1 + tol)
         if self._verts.shape[0] == 0:
             return hit
-        return hit | self._sat(q, c, s, hl, hw)
+        return hit | self._sat(x, y, c, s, hl, hw)
 
-    def _sat(self, q: FloatArray, c: FloatArray, s: FloatArray, hl: float, hw: float) -> BoolArray:
-        """The separating-axis test of the rectangles at ``q`` against the objects near them."""
+    def _sat(self, x: FloatArray, y: FloatArray, c: FloatArray, s: FloatArray, hl: float, hw: float,
+             ) -> BoolArray:
+        """The separating-axis test of the rectangles at ``(x, y)``, heading ``(c, s)``, against
+        the objects near them.
+
+        Every (pose, object) pair's arrays are vertex-major, ``(k, pairs)``: numpy reduces
+        over a short axis of a long array many times slower than along it.
+        """
         tol = self.tol
-        xy = q[:, :2]
         # Broad phase: bounding circles.
-        dx = xy[:, 0:1] - self._center[None, :, 0]
-        dy = xy[:, 1:2] - self._center[None, :, 1]
-        reach = self._radius[None, :] + math.hypot(hl, hw) + tol
-        near = dx * dx + dy * dy < reach * reach
-        collide = np.zeros(q.shape[0], dtype=bool)
-        if not near.any():
+        reach2 = self._reach2.get((hl, hw))
+        if reach2 is None:
+            reach = self._radius + math.hypot(hl, hw) + tol
+            reach2 = self._reach2.setdefault((hl, hw), reach * reach)
+        dx = x[:, None] - self._cx[None, :]
+        dy = y[:, None] - self._cy[None, :]
+        dx *= dx
+        dy *= dy
+        dx += dy
+        n_idx, m_idx = np.nonzero(dx < reach2[None, :])
+        collide = np.zeros(x.shape[0], dtype=bool)
+        if not n_idx.size:
             return collide
-        n_idx, m_idx = np.nonzero(near)
-        ca, sa = c[n_idx, None], s[n_idx, None]
-        verts = self._verts[m_idx]  # (P, k, 2)
-        rx = verts[..., 0] - xy[n_idx, 0:1]
-        ry = verts[..., 1] - xy[n_idx, 1:2]
+        px, py, ca, sa = x.take(n_idx), y.take(n_idx), c.take(n_idx), s.take(n_idx)
+        vx, vy, nx, ny, nmax, nmin = self._objects.take(m_idx, axis=2)  # each (k, pairs)
+        rx = vx - px
+        ry = vy - py
         # Axes of the rectangle.
         p1 = rx * ca + ry * sa
         p2 = ry * ca - rx * sa
-        sep = (p1.min(axis=1) >= hl - tol) | (p1.max(axis=1) <= tol - hl)
-        sep |= (p2.min(axis=1) >= hw - tol) | (p2.max(axis=1) <= tol - hw)
+        low, high = np.minimum.reduce, np.maximum.reduce
+        sep = (low(p1, axis=0) >= hl - tol) | (high(p1, axis=0) <= tol - hl)
+        sep |= (low(p2, axis=0) >= hw - tol) | (high(p2, axis=0) <= tol - hw)
         # Edge normals of the polygon.
-        nrm = self._normals[m_idx]  # (P, k, 2)
-        nx, ny = nrm[..., 0], nrm[..., 1]
-        centre_proj = nx * xy[n_idx, 0:1] + ny * xy[n_idx, 1:2]
+        centre_proj = nx * px + ny * py
         ext = hl * np.abs(nx * ca + ny * sa) + hw * np.abs(ny * ca - nx * sa)
-        sep |= ((centre_proj - ext >= self._nmax[m_idx] - tol)
-                | (centre_proj + ext <= self._nmin[m_idx] + tol)).any(axis=1)
+        sep |= np.logical_or.reduce((centre_proj - ext >= nmax) | (centre_proj + ext <= nmin), axis=0)
         collide[n_idx[~sep]] = True
         return collide
 
@@ -844,9 +862,11 @@ class ClearanceField:
         gx: FloatArray = self.origin[0] + step * np.arange(nx, dtype=np.float64)
         gy: FloatArray = self.origin[1] + step * np.arange(ny, dtype=np.float64)
         # The walls: distance to the nearest one inside the room, negative outside.
-        wx = np.minimum(gx - x0, x1 - gx)
-        wy = np.minimum(gy - y0, y1 - gy)
-        field = np.minimum(np.minimum(wx[:, None], wy[None, :]), cap)
+        wx = np.minimum(np.minimum(gx - x0, x1 - gx), cap)
+        wy = np.minimum(np.minimum(gy - y0, y1 - gy), cap)
+        field = np.minimum(wx[:, None], wy[None, :])
+        # Each polygon changes only the nodes within ``cap`` of it: a window around it.
+        windows = []
         for p in polygons:
             p = np.asarray(p, dtype=float)
             if polygon_signed_area([(float(x), float(y)) for x, y in p]) < 0:
@@ -855,9 +875,9 @@ class ClearanceField:
             hi = np.ceil((p.max(axis=0) + cap - np.array(self.origin)) / step).astype(int) + 1
             lo = np.maximum(lo, 0)
             hi = np.minimum(hi, [nx, ny])
-            d = _signed_distance(p, gx[lo[0]:hi[0]], gy[lo[1]:hi[1]])
-            sub = field[lo[0]:hi[0], lo[1]:hi[1]]
-            np.minimum(sub, d, out=sub)
+            if (hi > lo).all():
+                windows.append((p, lo, hi))
+        _add_polygons(field, windows, gx, gy)
         self.values = field
         self._flat = field.ravel()
         self._inv = 1.0 / step
@@ -970,32 +990,74 @@ class ClearanceField:
         return got
 
 
-def _signed_distance(p: FloatArray, gx: FloatArray, gy: FloatArray) -> FloatArray:
-    """Signed distance of the grid nodes ``gx × gy`` to a counter-clockwise convex polygon.
+def _add_polygons(
+    field: FloatArray, windows: list[tuple[FloatArray, NDArray[np.intp], NDArray[np.intp]]],
+    gx: FloatArray, gy: FloatArray, most: int = 1 << 20,
+) -> None:
+    """Lower ``field`` (over the nodes ``gx × gy``) to each polygon's signed distance, in its window.
 
-    Negative inside. Edge by edge, every term is an outer sum of a function of x and one
-    of y, so each costs a few passes over the grid: the distance to the nearest point of
-    each edge, and the side of each edge's line (inside, every side is ≤ 0).
+    ``windows`` holds counter-clockwise convex polygons with the node ranges ``[lo, hi)``
+    around them beyond which they change nothing. Polygons of about the same size are done
+    together, on windows of one shape (a larger window changes nothing more), by
+    :func:`_signed_distances`: a few numpy passes for many polygons, at most ``most``
+    values per pass.
     """
-    e = np.roll(p, -1, axis=0) - p
-    length2 = np.einsum("ij,ij->i", e, e)
-    keep = length2 > 1e-18
-    d2: FloatArray | None = None
-    side: FloatArray | None = None
-    for (ax, ay), (ex, ey), l2 in zip(p[keep], e[keep], length2[keep], strict=True):
-        rx, ry = gx - ax, gy - ay
-        t = np.add.outer(rx * (ex / l2), ry * (ey / l2))  # where the nearest point lies on the edge
-        np.clip(t, 0.0, 1.0, out=t)
-        dx = rx[:, None] - t * ex
-        dy = ry[None, :] - t * ey
-        dx *= dx
-        dy *= dy
-        dx += dy
-        d2 = dx if d2 is None else np.minimum(d2, dx, out=d2)
-        length = math.sqrt(l2)
-        s = np.add.outer(rx * (ey / length), ry * (-ex / length))  # along the outward normal (e_y, −e_x)
-        side = s if side is None else np.maximum(side, s, out=side)
-    assert d2 is not None and side is not None
-    dist = np.sqrt(d2)
-    out: FloatArray = np.where(side <= 0, -dist, dist)
+    order = sorted(windows, key=lambda w: int(np.prod(w[2] - w[1])))
+    n = np.array(field.shape)
+    while order:
+        group: list[tuple[FloatArray, NDArray[np.intp], NDArray[np.intp]]] = []
+        size = np.zeros(2, dtype=int)
+        edges = 0
+        while order:
+            p, lo, hi = order[0]
+            grown, k = np.maximum(size, hi - lo), max(edges, len(p))
+            if group and (len(group) + 1) * k * int(np.prod(grown)) > most:
+                break
+            group.append(order.pop(0))
+            size, edges = grown, k
+        starts = [np.minimum(lo, n - size) for _, lo, _ in group]
+        xs = np.stack([gx[a[0]: a[0] + size[0]] for a in starts])
+        ys = np.stack([gy[a[1]: a[1] + size[1]] for a in starts])
+        d = _signed_distances([p for p, _, _ in group], xs, ys)
+        for a, dm in zip(starts, d, strict=True):
+            sub = field[a[0]: a[0] + size[0], a[1]: a[1] + size[1]]
+            np.minimum(sub, dm, out=sub)
+
+
+def _signed_distances(polygons: Sequence[FloatArray], xs: FloatArray, ys: FloatArray) -> FloatArray:
+    """Signed distance of the nodes ``xs[m] × ys[m]`` to counter-clockwise convex polygon ``m``.
+
+    ``xs`` (M, W), ``ys`` (M, H) → (M, W, H); negative inside. Edge by edge, every term is
+    an outer sum of a function of x and one of y, so all the polygons' edges take a few
+    passes: the distance to the nearest point of each edge, and the side of each edge's
+    line (inside, every side is ≤ 0). A polygon with fewer edges repeats its first one.
+    """
+    starts, vectors = [], []
+    for p in polygons:
+        e = np.roll(p, -1, axis=0) - p
+        keep = np.einsum("ij,ij->i", e, e) > 1e-18
+        starts.append(p[keep])
+        vectors.append(e[keep])
+    k = max(len(v) for v in vectors)
+    a = np.stack([np.concatenate([v, np.repeat(v[:1], k - len(v), axis=0)]) for v in starts])
+    e = np.stack([np.concatenate([v, np.repeat(v[:1], k - len(v), axis=0)]) for v in vectors])
+    ex, ey = e[..., 0, None], e[..., 1, None]  # (M, E, 1)
+    l2 = np.einsum("mkd,mkd->mk", e, e)[..., None]
+    length = np.sqrt(l2)
+    rx = xs[:, None, :] - a[..., 0, None]  # (M, E, W)
+    ry = ys[:, None, :] - a[..., 1, None]  # (M, E, H)
+    # Where the nearest point of each edge lies on it, then the squared distance to it.
+    t = (rx * (ex / l2))[..., :, None] + (ry * (ey / l2))[..., None, :]
+    np.maximum(t, 0.0, out=t)
+    np.minimum(t, 1.0, out=t)
+    dx = t * ex[..., None]
+    np.subtract(rx[..., :, None], dx, out=dx)
+    t *= ey[..., None]
+    np.subtract(ry[..., None, :], t, out=t)
+    dx *= dx
+    t *= t
+    dx += t
+    dist = np.sqrt(np.minimum.reduce(dx, axis=1))
+    side = np.maximum.reduce((rx * (ey / length))[..., :, None] + (ry * (-ex / length))[..., None, :], axis=1)
+    out: FloatArray = np.where(side <= 0, -dist, dist)  # along the outward normal (e_y, −e_x)
     return out

@@ -110,6 +110,31 @@ def test_clearance_field_is_the_signed_distance() -> None:
     assert field.at(pts) == pytest.approx(want, abs=1e-9)
 
 
+def test_clearance_field_of_many_polygons_is_their_signed_distance() -> None:
+    """Polygons of 3 to 8 sides and many sizes, overlapping, some across a wall: every node
+    holds min(walls, cap, signed distance to each polygon), the polygons' distances by shapely."""
+    rng = np.random.default_rng(7)
+    room, step, cap = (0.0, 0.0, 19.0, 38.0), 0.1, 1.0
+    polys = []
+    for k in (3, 4, 5, 6, 8, 4, 3, 7, 4, 4):
+        ang = np.sort(rng.uniform(0.0, 2 * math.pi, k))
+        r, c = rng.uniform(0.3, 5.0), rng.uniform((-1.0, -1.0), (20.0, 39.0))
+        p = np.column_stack([c[0] + r * np.cos(ang), c[1] + r * np.sin(ang)])
+        polys.append(p if k % 2 else p[::-1])  # both orientations
+    field = ClearanceField(polys, room, step, cap=cap)
+    nodes = np.stack(np.meshgrid(*(field.origin[i] + step * np.arange(field.shape[i]) for i in (0, 1)),
+                                 indexing="ij"), axis=-1).reshape(-1, 2)
+    x, y = nodes[:, 0], nodes[:, 1]
+    walls = np.minimum(np.minimum(x - room[0], room[2] - x), np.minimum(y - room[1], room[3] - y))
+    want = np.minimum(walls, cap)
+    pts = shapely.points(nodes)
+    for p in polys:
+        shape = shapely.Polygon(p)
+        near = shapely.distance(pts, shape.exterior)
+        want = np.minimum(want, np.where(shapely.contains(shape, pts), -near, near))
+    assert np.abs(field.values.ravel() - want).max() < 1e-9
+
+
 @pytest.mark.parametrize("field_step", [FIELD_STEP, None])
 def test_any_hit_is_any_collision_of_each_run(field_step: float | None) -> None:
     """Runs of poses near the objects: True exactly where the exact test finds a colliding pose."""
