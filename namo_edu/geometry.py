@@ -626,7 +626,12 @@ class CollisionChecker:
         if self._field is None and self._field_step is not None:
             self._unfielded += 1
             if self._unfielded > self._field_after:
-                self._field = ClearanceField(self._polys, self.room, self._field_step)
+                # The free test compares the field with a disk's radius (at most
+                # DISK_SPACING/√2) plus the margin and the tolerance: larger values never
+                # change an answer, and a lower cap makes smaller windows to fill.
+                step = self._field_step
+                cap = (DISK_SPACING + step) / math.sqrt(2.0) + self.tol + 0.01
+                self._field = ClearanceField(self._polys, self.room, step, cap=cap)
         return self._field
 
     def first_hit(self, poses: FloatArray, length: float, width: float, group: int = 1) -> int:

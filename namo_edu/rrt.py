@@ -286,6 +286,7 @@ class UniformSampleFn:
         self.rng, self.block = rng, block
         self.samples: NDArray[np.float64] = np.empty((0, 3))
         self.drawn = 0
+        self._ahead = False  # the block the next call starts was drawn already, by peek
 
     def __call__(self) -> NDArray[np.float64]:
         """The next sample.
@@ -296,14 +297,19 @@ class UniformSampleFn:
             A pose ``(x, y, theta)`` (a copy).
         """
         k = self.drawn % self.block
-        if k == 0:
-            self.samples = self.lo + self.span * self.rng.random((self.block, 3))
+        if k == 0 and not self._ahead:
+            self._draw()
+        self._ahead = False
         self.drawn += 1
         q: NDArray[np.float64] = self.samples[k].copy()
         return q
 
     def peek(self, most: int) -> NDArray[np.float64]:
-        """The samples already drawn that the next calls return: up to ``most``, not taken.
+        """The samples the next calls return: up to ``most``, not taken.
+
+        When the next call starts a new block, the block is drawn now instead (the same
+        numbers from ``rng``; the caller must make that call before it draws anything
+        else from ``rng``).
 
         Parameters
         ----------
@@ -313,11 +319,16 @@ class UniformSampleFn:
         Returns
         -------
         numpy.ndarray
-            ``(k, 3)``, ``k ≤ most``, at most the rest of the block; empty when the next
-            call draws a new block.
+            ``(k, 3)``, ``k ≤ most``, at most the rest of the block.
         """
         k = self.drawn % self.block
-        return self.samples[k: k + most] if k else self.samples[:0]
+        if k == 0 and not self._ahead:
+            self._draw()
+            self._ahead = True
+        return self.samples[k: k + most]
+
+    def _draw(self) -> None:
+        self.samples = self.lo + self.span * self.rng.random((self.block, 3))
 
 
 def se2_extend_fn(weight: float, step: float, resolution: float) -> ExtendFn:
@@ -595,7 +606,7 @@ class _Run:
     def result(self, iterations: int, reason: str, poses: NDArray[np.float64] | None = None,
                meet: NDArray[np.float64] | None = None) -> RRTResult:
         """The run's :class:`RRTResult`: a success when ``meet`` is given."""
-        path = () if poses is None else tuple(Pose(*map(float, p)) for p in poses)
+        path = () if poses is None else tuple(Pose(*p) for p in poses.tolist())
         where = None if meet is None else (float(meet[0]), float(meet[1]), float(meet[2]))
         return RRTResult(meet is not None, reason, path, self.start_tree, self.goal_tree, where, iterations,
                          self.checks.count, time.perf_counter() - self.t0, self.events)
@@ -713,13 +724,18 @@ class _Lookahead:
         self.first, self.at = 0, 0
         self.window = 16  # CONNECT entries are worked out this many rows ahead: they go stale fast
         self.ext = self.con = _Steps(self, np.zeros((0, 3)), np.zeros(0, dtype=np.intp))
+        self.grew: dict[int, int] = {}  # tree side → its first node not yet compared with the entries
 
     def extension(self, it: int) -> _Known | None:
         """Iteration ``it``'s EXTEND if it was worked out ahead, else None."""
         k = it - self.first
         if not 0 <= k < len(self.ext.ok):
+            self.grew.clear()  # the new batch is worked out against the trees as they are
             self._fill(it)
             k = 0
+        for side, first_new in sorted(self.grew.items()):
+            self._outdate(side, first_new)
+        self.grew.clear()
         self.at = k
         e = self.ext
         if k >= len(e.ok) or not e.ok[k]:
@@ -738,8 +754,17 @@ class _Lookahead:
         return None
 
     def grown(self, side: int, first_new: int) -> None:
-        """Tree ``side`` gained nodes from index ``first_new``: outdate the later entries
-        (EXTEND and CONNECT, in one pass) they are nearer."""
+        """Tree ``side`` gained nodes from index ``first_new``.
+
+        The later entries are compared with the new nodes when the next iteration asks for
+        its EXTEND (:meth:`_outdate`), with all the nodes gained by then at once: the same
+        entries go stale, and the iteration that finds the path compares nothing.
+        """
+        self.grew[side] = min(first_new, self.grew.get(side, first_new))
+
+    def _outdate(self, side: int, first_new: int) -> None:
+        """Tree ``side`` gained nodes from index ``first_new``: outdate the entries after
+        the current row (EXTEND and CONNECT, in one pass) they are nearer."""
         k = self.at + 1
         parts = []
         for steps in (self.ext, self.con):
@@ -802,8 +827,13 @@ class _Lookahead:
         if len(q):
             self.batch = min(2 * self.batch, self.size)
             rows = np.arange(len(q))
-            self.check(self.ext.redo(rows))
-            self._connections(rows, rows[self.ext.ok & ~self.ext.hit])
+            ext = self.ext.redo(rows)
+            self._connections(rows, ext.rows)
+            c = self.con
+            con = c.redo(np.flatnonzero(c.stale[: self.window]))
+            self.check(ext, con)
+            trapped = ext.rows[self.ext.hit[ext.rows]]
+            c.ok[trapped] = c.stale[trapped] = False  # a trapped EXTEND has no CONNECT
 
     def _connections(self, rows: NDArray[np.intp], free: NDArray[np.intp]) -> None:
         """The CONNECT entries of ``rows``: towards the new node of each of ``free``, set

@@ -245,9 +245,12 @@ def test_rrt_wrap_and_interpolate_are_the_se2_ones() -> None:
     assert wrap is se2.wrap and interpolate is se2.interpolate
 
 
-@pytest.mark.parametrize(("clutter", "seed", "scale"), [(0.43, 2, 0.6), (0.43, 0, 0.3), (0.18, 1, 1.0)])
+@pytest.mark.parametrize(("clutter", "seed", "scale", "found"), [
+    (0.43, 2, 0.6, False), (0.43, 0, 0.3, True), (0.18, 1, 1.0, False),
+    (0.37, 6, 0.5, True), (0.37, 8, 0.5, True),  # found in 2 and 3 iterations: the first batch
+])
 def test_extends_worked_out_ahead_change_nothing(
-    clutter: float, seed: int, scale: float, monkeypatch: pytest.MonkeyPatch,
+    clutter: float, seed: int, scale: float, found: bool, monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     """EXTENDs worked out ahead and CONNECTs checked first edge first give the very run of the plain loop.
 
@@ -276,7 +279,7 @@ def test_extends_worked_out_ahead_change_nothing(
     assert (a.success, a.reason, a.iterations, a.collision_checks) == (b.success, b.reason, b.iterations,
                                                                         b.collision_checks)
     assert a.events == b.events and a.path == b.path and a.meet == b.meet
-    assert a.success == (scale < 0.5)  # 43 % at 0.3 finds its path; the others run out of iterations
+    assert a.success == found  # or it runs out of iterations
     for ta, tb in ((a.start_tree, b.start_tree), (a.goal_tree, b.goal_tree)):
         assert ta.n == tb.n
         assert np.array_equal(ta.q[: ta.n], tb.q[: tb.n])
@@ -298,3 +301,19 @@ def test_shortcut_pairs_are_generator_choice_draws_bit_for_bit(n: int) -> None:
             lo, hi = _pairs(many, n, k)
             assert [[i, j] for i, j in zip(lo.tolist(), hi.tolist(), strict=True)] == expected
             assert many.bit_generator.state == one.bit_generator.state
+
+
+def test_peeking_draws_the_next_block_early_and_the_same_numbers() -> None:
+    """``peek`` at a block's start draws the block the next call would draw: the samples and the
+    generator's state are those of the calls alone (the first lookahead batch peeks at iteration 1)."""
+    from namo_edu.rrt import UniformSampleFn
+
+    bounds = (0.0, 0.0, 19.0, 38.0)
+    plain = UniformSampleFn(bounds, np.random.default_rng(3), block=4)
+    peeked = UniformSampleFn(bounds, np.random.default_rng(3), block=4)
+    for i in range(10):
+        ahead = peeked.peek(3).copy()
+        assert len(ahead) == min(3, 4 - i % 4)
+        want = plain()
+        assert np.array_equal(ahead[0], want) and np.array_equal(peeked(), want)
+        assert peeked.rng.bit_generator.state == plain.rng.bit_generator.state
