@@ -583,7 +583,12 @@ class CollisionChecker:
         self._center = verts.mean(axis=1)
         self._cx, self._cy = self._center[:, 0].copy(), self._center[:, 1].copy()
         self._radius = np.linalg.norm(verts - self._center[:, None, :], axis=-1).max(axis=1)
-        self._reach2: dict[tuple[float, float], FloatArray] = {}
+        # Per body size: the bounding circles' squared reach, the half sides less the
+        # tolerance, the half sides.
+        self._per_body: dict[tuple[float, float], tuple[FloatArray, FloatArray, FloatArray]] = {}
+        x0, y0, x1, y1 = self.room
+        self._room_lo = np.array([[x0 - tol], [y0 - tol]])
+        self._room_hi = np.array([[x1 + tol], [y1 + tol]])
         self._polys = polys
         self._field_step = field_step
         self._field: ClearanceField | None = None
@@ -764,56 +769,67 @@ class CollisionChecker:
 
     def _exact(self, q: FloatArray, hl: float, hw: float) -> BoolArray:
         """The walls and the separating-axis test, for every pose of ``q``."""
-        c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
-        ac, as_ = np.abs(c), np.abs(s)
-        ex = hl * ac + hw * as_
-        ey = hl * as_ + hw * ac
-        x, y = q[:, 0], q[:, 1]
-        x0, y0, x1, y1 = self.room
-        tol = self.tol
-        hit: BoolArray = (x - ex < x0 - tol) | (x + ex > x1 + tol)
-        hit |= (y - ey < y0 - tol) | (y + ey > y1 + tol)
+        n = q.shape[0]
+        # Row-major per pose: x, y, cos θ, sin θ, −sin θ; the x and y terms of every test
+        # below are then one pass over two rows.
+        f = np.empty((5, n))
+        f[0], f[1] = q[:, 0], q[:, 1]
+        np.cos(q[:, 2], out=f[2])
+        np.sin(q[:, 2], out=f[3])
+        np.negative(f[3], out=f[4])
+        a = np.abs(f[2:4])
+        e = hl * a
+        e += hw * a[::-1]  # the half extents along x and y: hl|c| + hw|s|, hl|s| + hw|c|
+        out = (f[0:2] - e < self._room_lo) | (f[0:2] + e > self._room_hi)
+        hit: BoolArray = out[0] | out[1]
         if self._verts.shape[0] == 0:
             return hit
-        return hit | self._sat(x, y, c, s, hl, hw)
+        return hit | self._sat(f, hl, hw)
 
-    def _sat(self, x: FloatArray, y: FloatArray, c: FloatArray, s: FloatArray, hl: float, hw: float,
-             ) -> BoolArray:
-        """The separating-axis test of the rectangles at ``(x, y)``, heading ``(c, s)``, against
+    def _sat(self, f: FloatArray, hl: float, hw: float) -> BoolArray:
+        """The separating-axis test of the rectangles of ``f`` (see :meth:`_exact`) against
         the objects near them.
 
-        Every (pose, object) pair's arrays are vertex-major, ``(k, pairs)``: numpy reduces
-        over a short axis of a long array many times slower than along it.
+        The arrays of the (pose, object) pairs are ``(2, k, pairs)``: the x and y (or u and
+        v) terms, vertex by vertex, pair by pair. numpy reduces over a short axis of a long
+        array many times slower than along it, and the two terms take one pass each.
         """
         tol = self.tol
-        # Broad phase: bounding circles.
-        reach2 = self._reach2.get((hl, hw))
-        if reach2 is None:
+        got = self._per_body.get((hl, hw))
+        if got is None:
             reach = self._radius + math.hypot(hl, hw) + tol
-            reach2 = self._reach2.setdefault((hl, hw), reach * reach)
-        dx = x[:, None] - self._cx[None, :]
-        dy = y[:, None] - self._cy[None, :]
+            got = self._per_body.setdefault((hl, hw), (
+                reach * reach, np.array([[hl - tol], [hw - tol]]), np.array([[[hl]], [[hw]]])))
+        reach2, half, sides = got
+        # Broad phase: bounding circles.
+        dx = f[0][:, None] - self._cx[None, :]
+        dy = f[1][:, None] - self._cy[None, :]
         dx *= dx
         dy *= dy
         dx += dy
         n_idx, m_idx = np.nonzero(dx < reach2[None, :])
-        collide = np.zeros(x.shape[0], dtype=bool)
+        collide = np.zeros(f.shape[1], dtype=bool)
         if not n_idx.size:
             return collide
-        px, py, ca, sa = x.take(n_idx), y.take(n_idx), c.take(n_idx), s.take(n_idx)
-        vx, vy, nx, ny, nmax, nmin = self._objects.take(m_idx, axis=2)  # each (k, pairs)
-        rx = vx - px
-        ry = vy - py
-        # Axes of the rectangle.
-        p1 = rx * ca + ry * sa
-        p2 = ry * ca - rx * sa
-        low, high = np.minimum.reduce, np.maximum.reduce
-        sep = (low(p1, axis=0) >= hl - tol) | (high(p1, axis=0) <= tol - hl)
-        sep |= (low(p2, axis=0) >= hw - tol) | (high(p2, axis=0) <= tol - hw)
-        # Edge normals of the polygon.
-        centre_proj = nx * px + ny * py
-        ext = hl * np.abs(nx * ca + ny * sa) + hw * np.abs(ny * ca - nx * sa)
-        sep |= np.logical_or.reduce((centre_proj - ext >= nmax) | (centre_proj + ext <= nmin), axis=0)
+        fp = f.take(n_idx, axis=1)[:, None, :]  # (5, 1, pairs)
+        obj = self._objects.take(m_idx, axis=2)  # (6, k, pairs): vx, vy, nx, ny, max − tol, min + tol
+        ca, sin2 = fp[2], fp[3:5]  # cos θ; (sin θ, −sin θ)
+        # Axes of the rectangle: the vertices, relative, on u = (c, s) and v = (−s, c).
+        r = obj[0:2] - fp[0:2]
+        uv = r * ca
+        uv += r[::-1] * sin2  # rx·c + ry·s, ry·c − rx·s
+        sep2 = (np.minimum.reduce(uv, axis=1) >= half) | (np.maximum.reduce(uv, axis=1) <= -half)
+        sep = sep2[0] | sep2[1]
+        # Edge normals of the polygon: the centre's projection ± the rectangle's extent.
+        nrm = obj[2:4]
+        centre2 = nrm * fp[0:2]
+        centre = centre2[0] + centre2[1]
+        ab = nrm * ca
+        ab += nrm[::-1] * sin2  # n·u, n·v
+        np.abs(ab, out=ab)
+        ab *= sides
+        ext = ab[0] + ab[1]
+        sep |= np.logical_or.reduce((centre - ext >= obj[4]) | (centre + ext <= obj[5]), axis=0)
         collide[n_idx[~sep]] = True
         return collide
 

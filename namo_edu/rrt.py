@@ -23,9 +23,9 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -109,6 +109,31 @@ class Tree:
         self.parent[self.n] = parent
         self.n += 1
         return self.n - 1
+
+    def add_chain(self, qs: NDArray[np.float64], parent: int) -> int:
+        """Add nodes one after another, each the parent of the next: a CONNECT's free edges.
+
+        Parameters
+        ----------
+        qs
+            ``(k, 3)`` poses, ``k ≥ 1``.
+        parent
+            The first node's parent.
+
+        Returns
+        -------
+        int
+            The last new node's index.
+        """
+        n, k = self.n, len(qs)
+        while n + k > self.q.shape[0]:
+            self.q = np.concatenate([self.q, np.empty_like(self.q)])
+            self.parent = np.concatenate([self.parent, np.empty_like(self.parent)])
+        self.q[n: n + k] = qs
+        self.parent[n] = parent
+        self.parent[n + 1: n + k] = np.arange(n, n + k - 1)
+        self.n = n + k
+        return n + k - 1
 
     def nearest(
         self, q: NDArray[np.float64], w: float = 1.0, *, distance_fn: DistanceFn | None = None,
@@ -287,6 +312,7 @@ class UniformSampleFn:
         self.samples: NDArray[np.float64] = np.empty((0, 3))
         self.drawn = 0
         self._ahead = False  # the block the next call starts was drawn already, by peek
+        self._before: Mapping[str, Any] = {}  # the generator's state before that draw
 
     def __call__(self) -> NDArray[np.float64]:
         """The next sample.
@@ -323,9 +349,17 @@ class UniformSampleFn:
         """
         k = self.drawn % self.block
         if k == 0 and not self._ahead:
+            self._before = self.rng.bit_generator.state
             self._draw()
             self._ahead = True
         return self.samples[k: k + most]
+
+    def unpeek(self) -> None:
+        """Undo the draw of a block that :meth:`peek` drew and no call has taken yet: the
+        generator is left as it was before that peek (nothing happens otherwise)."""
+        if self._ahead and self.drawn % self.block == 0:
+            self.rng.bit_generator.state = self._before
+            self._ahead = False
 
     def _draw(self) -> None:
         self.samples = self.lo + self.span * self.rng.random((self.block, 3))
@@ -455,14 +489,23 @@ def plan_path(
     run = _Run(start, goal, _Checks(collision_fn, edge_fn, any_fn), distance_fn or se2_distance_fn(weight),
                extend_fn or se2_extend_fn(weight, step, resolution))
     run.probe = extend_fn is None  # its first edge is EXTEND's stretch: CONNECT may check that first
-    if (blocked := run.blocked_end()) is not None:
-        return run.result(0, f"the {blocked} pose is in collision")
+    ends = np.stack([run.start_tree.q[0], run.goal_tree.q[0]])
     if isinstance(sample_fn, UniformSampleFn) and distance_fn is None and extend_fn is None:
         run.look = _Lookahead((run.start_tree, run.goal_tree), sample_fn, run.checks.any_fn,
                               weight, step, resolution)
+        run.checks.count += len(ends)
+        blocked = run.blocked(run.look.start(ends))  # checked with the first batch, in one call
+        if blocked is not None:
+            sample_fn.unpeek()  # no sample was taken: the generator is as the caller gave it
+    else:
+        blocked = run.blocked(run.checks.poses(ends))
+    if blocked is not None:
+        return run.result(0, f"the {blocked} pose is in collision")
     ta, tb = run.start_tree, run.goal_tree
     for it in range(1, max_iterations + 1):
         if time.perf_counter() - run.t0 > time_limit:
+            if it == 1 and run.look is not None:
+                run.look.sample_fn.unpeek()
             return run.result(it - 1, f"time limit of {time_limit:g} s reached")
         known = run.look.extension(it) if run.look is not None else None  # before the draw: it peeks
         q_rand = sample_fn()
@@ -522,9 +565,9 @@ class _Run:
         self.look: _Lookahead | None = None
         self.probe = False
 
-    def blocked_end(self) -> str | None:
+    @staticmethod
+    def blocked(ends: NDArray[np.bool_]) -> str | None:
         """``"start"`` or ``"goal"`` if that pose is in collision (the start first), else None."""
-        ends = self.checks.poses(np.stack([self.start_tree.q[0], self.goal_tree.q[0]]))
         return "start" if ends[0] else "goal" if ends[1] else None
 
     def side(self, tree: Tree) -> int:
@@ -586,9 +629,7 @@ class _Run:
             s = self.extend_fn(tree.q[i], q, max_edges)
             hit = self.checks.edges(s.poses, s.per)
         free = len(s.nodes) if hit < 0 else min(hit, len(s.nodes) - 1)
-        j = i
-        for e in range(free):
-            j = tree.add(s.nodes[e], j)
+        j = tree.add_chain(s.nodes[:free], i) if free else i
         if free and self.look is not None:
             self.look.grown(self.side(tree), tree.n - free)
         if free == 0:
@@ -789,51 +830,66 @@ class _Lookahead:
         j = d2.argmin(axis=1)
         return first + j, d2[np.arange(len(targets)), j]
 
-    def check(self, *parts: _Edges) -> None:
-        """The checks of the edges of ``parts``, all in one call."""
+    def check(self, *parts: _Edges, ends: NDArray[np.float64] | None = None) -> NDArray[np.bool_] | None:
+        """The checks of the edges of ``parts``, all in one call; with ``ends``, single poses
+        checked in the same call first, and whether each collides is returned."""
         parts = tuple(p for p in parts if p.rows.size)
-        if not parts:
-            return
         n = sum(len(p.rows) for p in parts)
-        poses = parts[0].poses if len(parts) == 1 else np.concatenate([p.poses for p in parts])
-        hit = self.any_fn(poses, self.per * np.arange(n))
-        at = 0
+        poses = [p.poses for p in parts]
+        starts = self.per * np.arange(n)
+        if ends is not None:
+            poses.insert(0, ends)
+            starts = np.concatenate([np.arange(len(ends)), len(ends) + starts])
+        if not poses:
+            return None
+        hit = self.any_fn(poses[0] if len(poses) == 1 else np.concatenate(poses), starts)
+        at = 0 if ends is None else len(ends)
         for p in parts:
             p.steps.hit[p.rows] = hit[at: at + len(p.rows)]
             at += len(p.rows)
+        return None if ends is None else hit[: len(ends)]
+
+    def start(self, ends: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """Iteration 1's batch, with the start and goal poses (``ends``) checked in the same
+        call: whether each collides. If one does, no iteration follows: the caller undoes
+        the samples' draw (:meth:`UniformSampleFn.unpeek`)."""
+        hit = self._fill(1, ends)
+        assert hit is not None
+        return hit
 
     def _refresh(self, k: int) -> None:
         """Work out again the stale EXTEND entries from row ``k`` on, and the stale CONNECT
-        entries of the next ``window`` rows, all checked in one call.
+        entries of the next ``window`` rows (:meth:`_work_out`)."""
+        self._work_out(k + np.flatnonzero(self.ext.stale[k:]), k)
 
-        A CONNECT entry follows a free EXTEND, known only after the check: so the CONNECT
-        entries of the EXTEND entries worked out again here are made for every new node,
-        and dropped after the check where the EXTEND is trapped.
-        """
-        e, c = self.ext, self.con
-        rows = k + np.flatnonzero(e.stale[k:])
-        ext = e.redo(rows)
-        self._connections(rows, ext.rows)
-        con = c.redo(k + np.flatnonzero(c.stale[k: k + self.window]))
-        self.check(ext, con)
-        trapped = ext.rows[e.hit[ext.rows]]
-        c.ok[trapped] = c.stale[trapped] = False  # a trapped EXTEND has no CONNECT
-
-    def _fill(self, it: int) -> None:
+    def _fill(self, it: int, ends: NDArray[np.float64] | None = None) -> NDArray[np.bool_] | None:
+        """A new batch from iteration ``it`` on: every EXTEND entry, and the CONNECT entries
+        of the first ``window`` rows (``ends``: see :meth:`start`)."""
         self.first = it
         q = self.sample_fn.peek(self.batch)
         sides = (np.arange(it, it + len(q)) - 1) % 2
         self.ext, self.con = _Steps(self, q, sides), _Steps(self, np.zeros((len(q), 3)), 1 - sides)
         if len(q):
             self.batch = min(2 * self.batch, self.size)
-            rows = np.arange(len(q))
-            ext = self.ext.redo(rows)
-            self._connections(rows, ext.rows)
-            c = self.con
-            con = c.redo(np.flatnonzero(c.stale[: self.window]))
-            self.check(ext, con)
-            trapped = ext.rows[self.ext.hit[ext.rows]]
-            c.ok[trapped] = c.stale[trapped] = False  # a trapped EXTEND has no CONNECT
+        return self._work_out(np.arange(len(q)), 0, ends)
+
+    def _work_out(self, rows: NDArray[np.intp], k: int, ends: NDArray[np.float64] | None = None,
+                  ) -> NDArray[np.bool_] | None:
+        """Work out the EXTEND entries of ``rows`` and the stale CONNECT entries of rows
+        ``k`` to ``k + window``, all checked in one call.
+
+        A CONNECT entry follows a free EXTEND, known only after the check: so a CONNECT
+        entry is made for the new node of every EXTEND entry worked out here, and dropped
+        after the check where the EXTEND is trapped.
+        """
+        e, c = self.ext, self.con
+        ext = e.redo(rows)
+        self._connections(rows, ext.rows)
+        con = c.redo(k + np.flatnonzero(c.stale[k: k + self.window]))
+        hit = self.check(ext, con, ends=ends)
+        trapped = ext.rows[e.hit[ext.rows]]
+        c.ok[trapped] = c.stale[trapped] = False  # a trapped EXTEND has no CONNECT
+        return hit
 
     def _connections(self, rows: NDArray[np.intp], free: NDArray[np.intp]) -> None:
         """The CONNECT entries of ``rows``: towards the new node of each of ``free``, set

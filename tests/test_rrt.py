@@ -84,6 +84,23 @@ def test_start_in_collision_is_reported() -> None:
     assert (res.success, res.reason) == (False, "the start pose is in collision")
 
 
+@pytest.mark.parametrize("how", ["start", "goal", "time"])
+def test_a_run_that_ends_before_its_first_sample_leaves_the_generator_untouched(how: str) -> None:
+    """The ends are checked with the first batch of samples, drawn ahead: a run that stops
+    before iteration 1 (an end in collision, no time) draws nothing from the caller's generator,
+    so the next shrink step starts from the same numbers."""
+    scene = scenarios.fig4_scene()
+    bad = Pose(9.5, 2.35, 0.0)  # inside o13
+    start, goal = (bad, scene.goal) if how == "start" else (scene.start, bad) if how == "goal" else (
+        scene.start, scene.goal)
+    rng = np.random.default_rng(5)
+    res = plan_path(start, goal, collision_fn=checker_fn(scene, 0.5), bounds=scene.room, rng=rng,
+                    time_limit=-1.0 if how == "time" else 10.0)
+    reason = "time limit of -1 s reached" if how == "time" else f"the {how} pose is in collision"
+    assert (res.success, res.reason, res.iterations, res.collision_checks) == (False, reason, 0, 2)
+    assert rng.bit_generator.state == np.random.default_rng(5).bit_generator.state
+
+
 def test_same_seed_same_path() -> None:
     scene = scenarios.paper_room(0.18, 3, layout="grid")
     col = checker_fn(scene, 0.7)
