@@ -739,7 +739,7 @@ class _Lookahead:
     """EXTENDs and CONNECTs worked out ahead, a batch of iterations in one numpy pass (the same search).
 
     In a cluttered room most EXTENDs are trapped and leave both trees as they were, and a
-    CONNECT mostly stops at its first edge. So for the next iterations at once (8 in the
+    CONNECT mostly stops at its first edge. So for the next iterations at once (4 in the
     first batch, twice as many in each next one, up to ``size``), from samples already
     drawn, the node nearest each sample, the one-step edge towards it and that edge's check
     are computed; where that EXTEND would be free, the CONNECT's first
@@ -758,7 +758,7 @@ class _Lookahead:
                  weight: float, step: float, resolution: float, size: int = 64) -> None:
         self.trees, self.sample_fn, self.any_fn = trees, sample_fn, any_fn
         self.weight, self.step, self.size = weight, step, size
-        self.batch = min(8, size)  # the first batch is small (an easy query needs a few
+        self.batch = min(4, size)  # the first batch is small (an easy query needs a few
         # iterations), and each next one twice as large, up to ``size``
         self.per = max(1, math.ceil(step / resolution - 1e-9))
         self.local = _local_steps(step, self.per)
