@@ -146,7 +146,7 @@ def main() -> None:
             if args.metric == "ours":
                 runs.append(ompl(scene, scale, seed, args.budget, turn_weight=scene.robot.length / 2))
             rows.append(runs)
-            said = ", ".join(f"{n} {r[0]} {r[1]:.3f} s" for n, r in zip(NAMES, runs, strict=False))
+            said = ", ".join(f"{n} {r[0]} {r[1] * 1e3:.2f} ms" for n, r in zip(NAMES, runs, strict=False))
             print(f"  {clutter:.0%} seed {seed}: {said}", flush=True)
     print(f"queries: {len(rows)}")
     races = [(1, "OMPL with a shapely check"), (2, "OMPL with our single-pose check")]
