@@ -228,21 +228,23 @@ python docs/make_results.py
 * **Planner time.** The 10-trials-per-level table above adds up to {time10:.1f} minutes of
   planner time, the 50-per-level one to {time50:.1f} minutes, measured while the sweep kept
   both cores busy.
-* **What the minimal collision planner reuses.** RRT-Connect checks a whole stretch of
-  an edge in one call against a clearance field of the room built once per state (the
-  answers are those of the exact separating-axis test); the candidate paths are drawn once,
-  at IDBFS depth 0, and searched again at each deeper depth, where the push outcomes the
+* **What the minimal collision planner reuses.** RRT-Connect checks a whole stretch of an
+  edge in one call against a clearance field of the room built once per state (the answers
+  are those of the exact separating-axis test); the candidate paths are drawn once, at
+  IDBFS depth 0, and searched again at each deeper depth, where the push outcomes the
   search cached for their footprints stay valid. The trace records every attempt, so the
   explorers step through the same search. Plans differ from those of the package before
   these changes; the earlier tables are in the repository's history. The later speed-ups
-  (EXTENDs worked out ahead, shortcut tries in batches, design §2.2) change no plan: the
-  test suite replans 24 saved plans bit for bit, and this page's script replans the ten
-  43 % rooms and checks their outcomes against the rows. The times above were measured
-  before them, and a row that ended by its time limit (the baseline's, and one minimal
-  collision row) could end otherwise with the faster code. Run again, four more 18 % grid
-  baseline rows (one with fixed, three with sampled endpoints) find their path within
-  10 s; footprint=waypoints then comes to a distance of 48, level with layout=scatter,
-  and the declared tie-break (the name) would pick it. The rows here are the earlier ones.
+  (EXTENDs worked out ahead, shortcut tries in batches, the first batch checked with the
+  start and goal in one call, the exact test's layout, the field built in batches; design
+  §2.2) change no plan: the test suite replans 24 saved plans bit for bit, and this page's
+  script replans the ten 43 % rooms and checks their outcomes against the rows. The times
+  above were measured before them, and a row that ended by its time limit (the baseline's,
+  and one minimal collision row) could end otherwise with the faster code. Run again, four
+  more 18 % grid baseline rows (one with fixed, three with sampled endpoints) find their
+  path within 10 s; footprint=waypoints then comes to a distance of 48, level with
+  layout=scatter, and the declared tie-break (the name) would pick it. The rows here are
+  the earlier ones.
 * **The rooms are not the paper's rooms.** The paper gives the room (38 × 19 cm), the 20
   squares, their side per clutter level and "near evenly distributed"; the layout is a
   reading (design §1.1). In the aligned grid, the free bands between rows are 7.6 − side

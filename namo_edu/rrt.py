@@ -171,10 +171,26 @@ class Tree:
         list of numpy.ndarray
             The poses (copies), root first.
         """
+        return list(self.q[self.path_to(i)])
+
+    def path_to(self, i: int) -> list[int]:
+        """The node indices from the root to node ``i``.
+
+        Parameters
+        ----------
+        i
+            A node index.
+
+        Returns
+        -------
+        list of int
+            Root first.
+        """
+        parent = self.parent
         out = []
         while i >= 0:
-            out.append(self.q[i].copy())
-            i = int(self.parent[i])
+            out.append(i)
+            i = int(parent[i])
         return out[::-1]
 
     def edges(self) -> NDArray[np.float64]:
@@ -489,7 +505,7 @@ def plan_path(
     run = _Run(start, goal, _Checks(collision_fn, edge_fn, any_fn), distance_fn or se2_distance_fn(weight),
                extend_fn or se2_extend_fn(weight, step, resolution))
     run.probe = extend_fn is None  # its first edge is EXTEND's stretch: CONNECT may check that first
-    ends = np.stack([run.start_tree.q[0], run.goal_tree.q[0]])
+    ends = np.array([[start.x, start.y, start.theta], [goal.x, goal.y, goal.theta]], dtype=float)
     if isinstance(sample_fn, UniformSampleFn) and distance_fn is None and extend_fn is None:
         run.look = _Lookahead((run.start_tree, run.goal_tree), sample_fn, run.checks.any_fn,
                               weight, step, resolution)
@@ -640,9 +656,9 @@ class _Run:
 
     def joined(self, ta: Tree, j: int, tb: Tree, k: int) -> NDArray[np.float64]:
         """The path from the start tree's root to the goal tree's, through ``ta[j]`` = ``tb[k]``."""
-        a_branch, b_branch = ta.branch(j), tb.branch(k)
-        start_side, goal_side = (a_branch, b_branch) if ta is self.start_tree else (b_branch, a_branch)
-        return np.array(start_side + goal_side[::-1][1:])
+        a_side, b_side = ta.q[ta.path_to(j)], tb.q[tb.path_to(k)]
+        start_side, goal_side = (a_side, b_side) if ta is self.start_tree else (b_side, a_side)
+        return np.concatenate([start_side, goal_side[::-1][1:]])
 
     def result(self, iterations: int, reason: str, poses: NDArray[np.float64] | None = None,
                meet: NDArray[np.float64] | None = None) -> RRTResult:
@@ -693,8 +709,13 @@ class _Steps:
             return _Edges(self, rows, np.zeros((0, 3)))
         lost = rows[~self.known[rows]]
         if lost.size:
-            for side in (0, 1):
-                self._nearest(side, lost[self.sides[lost] == side])
+            trees = self.look.trees
+            sides = self.sides[lost]
+            if trees[0].n + trees[1].n <= _BOTH_TREES and 0 < int(sides.sum()) < len(lost):
+                self._nearest_both(lost, sides)
+            else:
+                for side in (0, 1):
+                    self._nearest(side, lost[sides == side])
         self.stale[rows] = False
         return self.edges(rows)
 
@@ -708,6 +729,20 @@ class _Steps:
         self.near[rows], self.best[rows] = j, best[nearer]
         self.near_q[rows] = self.look.trees[side].q[j]
         self.stale[rows] = True
+
+    def _nearest_both(self, rows: NDArray[np.intp], sides: NDArray[np.intp]) -> None:
+        """:meth:`_nearest` of rows stepping from either tree, small trees both: one pass over
+        both trees' nodes, each row's distances to the other tree's set aside."""
+        t0, t1 = self.look.trees
+        nodes = np.concatenate([t0.q[: t0.n], t1.q[: t1.n]])
+        d2 = se2.squared_distances(nodes, self.targets[rows][:, None, :], self.look.weight)
+        other = np.arange(len(nodes))[None, :] < t0.n  # columns of tree 0
+        d2[other == sides.astype(bool)[:, None]] = np.inf
+        j = d2.argmin(axis=1)
+        self.best[rows] = d2[np.arange(len(rows)), j]
+        self.near_q[rows] = nodes[j]
+        self.near[rows] = j - sides * t0.n
+        self.known[rows] = True
 
     def _nearest(self, side: int, rows: NDArray[np.intp]) -> None:
         if rows.size:
@@ -733,6 +768,10 @@ class _Steps:
             poses = near_q[:, None, :] + (look.local[None, :] / dist[:, None])[:, :, None] * d[:, None, :]
             return _Edges(self, rows, poses.reshape(-1, 3))
         return _Edges(self, rows, np.zeros((0, 3)))
+
+
+#: Trees this small (nodes of both together) are searched for nearest nodes in one pass.
+_BOTH_TREES = 64
 
 
 class _Lookahead:
