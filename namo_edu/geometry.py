@@ -503,7 +503,7 @@ def outside_distance(vertices: Sequence[Point], room: Room) -> float:
     return max([0.0] + [max(x0 - x, x - x1, y0 - y, y - y1) for x, y in vertices])
 
 
-FIELD_AFTER = 30  # calls a CollisionChecker answers exactly before it builds its clearance field
+FIELD_AFTER = 250  # calls a CollisionChecker answers exactly before it builds its clearance field
 
 
 class CollisionChecker:
@@ -1013,7 +1013,7 @@ class ClearanceField:
 
 def _add_polygons(
     field: FloatArray, windows: list[tuple[FloatArray, NDArray[np.intp], NDArray[np.intp]]],
-    gx: FloatArray, gy: FloatArray, most: int = 1 << 20,
+    gx: FloatArray, gy: FloatArray, most: int = 1 << 15,
 ) -> None:
     """Lower ``field`` (over the nodes ``gx × gy``) to each polygon's signed distance, in its window.
 
@@ -1021,7 +1021,8 @@ def _add_polygons(
     around them beyond which they change nothing. Polygons of about the same size are done
     together, on windows of one shape (a larger window changes nothing more), by
     :func:`_signed_distances`: a few numpy passes for many polygons, at most ``most``
-    values per pass.
+    values per pass (arrays that small reuse freed memory: larger ones cost a fresh
+    process more in page faults than the passes they save).
     """
     order = sorted(windows, key=lambda w: int(np.prod(w[2] - w[1])))
     n = np.array(field.shape)
