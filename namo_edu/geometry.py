@@ -770,8 +770,8 @@ class CollisionChecker:
     def _exact(self, q: FloatArray, hl: float, hw: float) -> BoolArray:
         """The walls and the separating-axis test, for every pose of ``q``."""
         n = q.shape[0]
-        # Row-major per pose: x, y, cos θ, sin θ, −sin θ; the x and y terms of every test
-        # below are then one pass over two rows.
+        # A row per quantity, a column per pose: x, y, cos θ, sin θ, −sin θ; the x and y terms
+        # of every test below are then one pass over two rows.
         f = np.empty((5, n))
         f[0], f[1] = q[:, 0], q[:, 1]
         np.cos(q[:, 2], out=f[2])

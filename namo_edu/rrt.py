@@ -736,8 +736,8 @@ class _Steps:
         t0, t1 = self.look.trees
         nodes = np.concatenate([t0.q[: t0.n], t1.q[: t1.n]])
         d2 = se2.squared_distances(nodes, self.targets[rows][:, None, :], self.look.weight)
-        other = np.arange(len(nodes))[None, :] < t0.n  # columns of tree 0
-        d2[other == sides.astype(bool)[:, None]] = np.inf
+        in_tree0 = np.arange(len(nodes))[None, :] < t0.n
+        d2[in_tree0 == sides.astype(bool)[:, None]] = np.inf  # the other tree's columns
         j = d2.argmin(axis=1)
         self.best[rows] = d2[np.arange(len(rows)), j]
         self.near_q[rows] = nodes[j]
