@@ -371,8 +371,10 @@ class UniformSampleFn:
         return self.samples[k: k + most]
 
     def unpeek(self) -> None:
-        """Undo the draw of a block that :meth:`peek` drew and no call has taken yet: the
-        generator is left as it was before that peek (nothing happens otherwise)."""
+        """Undo the draw of a block that :meth:`peek` drew and no call has taken yet.
+
+        The generator is left as it was before that peek; nothing happens otherwise.
+        """
         if self._ahead and self.drawn % self.block == 0:
             self.rng.bit_generator.state = self._before
             self._ahead = False

@@ -28,6 +28,7 @@ import pytest
 
 pytest.importorskip("playwright.sync_api", reason="needs the browser extra: pip install -e '.[browser]'")
 from playwright.sync_api import Locator, Page, expect  # noqa: E402
+from playwright.sync_api import TimeoutError as PlaywrightTimeout  # noqa: E402
 
 pytestmark = pytest.mark.browser
 
@@ -202,12 +203,30 @@ def test_voila_level2_step_back(voila_server: str, page: Page) -> None:
     _screenshot(page, box, "voila_level2.png")
 
 
+def _run_all_cells(page: Page, tries: int = 3) -> None:
+    """Run ▸ Run All Cells, as a user would: if the menu does not open (JupyterLab still busy
+    starting up, both cores loaded), close it and open it again.
+
+    The item is found by its label in the open menu: JupyterLab 4.7 no longer gives every
+    entry of this menu, this one among them, the ``menuitem`` role.
+    """
+    item = page.locator(".lm-Menu-content").get_by_text("Run All Cells", exact=True)
+    for _ in range(tries - 1):
+        page.get_by_role("menuitem", name="Run", exact=True).click()
+        try:
+            item.click(timeout=10_000)
+            return
+        except PlaywrightTimeout:
+            page.keyboard.press("Escape")
+    page.get_by_role("menuitem", name="Run", exact=True).click()
+    item.click()
+
+
 def test_lab_level2_run_all_and_step(lab_server: str, page: Page) -> None:
     """A new user's path: open notebook 04 in JupyterLab, Run All, step the explorer."""
     page.goto(lab_server + "/lab/tree/04_level2_search.ipynb", wait_until="domcontentloaded")
     expect(page.get_by_text(re.compile(r"Python 3 \(ipykernel\) \| Idle"))).to_be_visible(timeout=90_000)
-    page.get_by_role("menuitem", name="Run", exact=True).click()
-    page.get_by_role("menuitem", name=re.compile(r"^Run All Cells")).click()
+    _run_all_cells(page)
     # Run All ends with the exercise's worked answer: once it has printed, nothing runs any more.
     expect(page.get_by_text(re.compile(r"✓ level2_expansion: your function agrees"))).to_be_visible(
         timeout=FIRST_WIDGET_TIMEOUT)
