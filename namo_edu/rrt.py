@@ -102,9 +102,7 @@ class Tree:
         int
             The new node's index.
         """
-        if self.n == self.q.shape[0]:
-            self.q = np.concatenate([self.q, np.empty_like(self.q)])
-            self.parent = np.concatenate([self.parent, np.empty_like(self.parent)])
+        self._reserve(1)
         self.q[self.n] = q
         self.parent[self.n] = parent
         self.n += 1
@@ -126,14 +124,18 @@ class Tree:
             The last new node's index.
         """
         n, k = self.n, len(qs)
-        while n + k > self.q.shape[0]:
-            self.q = np.concatenate([self.q, np.empty_like(self.q)])
-            self.parent = np.concatenate([self.parent, np.empty_like(self.parent)])
+        self._reserve(k)
         self.q[n: n + k] = qs
         self.parent[n] = parent
         self.parent[n + 1: n + k] = np.arange(n, n + k - 1)
         self.n = n + k
         return n + k - 1
+
+    def _reserve(self, k: int) -> None:
+        """Room for ``k`` more nodes: the arrays double until they hold them."""
+        while self.n + k > self.q.shape[0]:
+            self.q = np.concatenate([self.q, np.empty_like(self.q)])
+            self.parent = np.concatenate([self.parent, np.empty_like(self.parent)])
 
     def nearest(
         self, q: NDArray[np.float64], w: float = 1.0, *, distance_fn: DistanceFn | None = None,
