@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -91,12 +92,17 @@ class PatternError(RuntimeError):
 
 @dataclass(frozen=True)
 class Outcome:
-    """A mutant's test run: killed (a test failed) or not, the time, the first failure."""
+    """A mutant's test run: killed (a test failed) or not, the time, the first failure.
+
+    ``report`` is pytest's account of the failure (its FAILURES section and summary, at
+    most :data:`REPORT_LINES` lines), so that a baseline that fails in CI says why.
+    """
 
     name: str
     killed: bool
     seconds: float
     detail: str
+    report: str = ""
 
 
 def check_patterns(mutations: tuple[Mutation, ...] = MUTATIONS, root: Path = ROOT) -> None:
@@ -144,7 +150,23 @@ def run_tests(mutation: Mutation | None, tests: tuple[str, ...] = TESTS) -> Outc
               for ln in run.stdout.splitlines() if ln.startswith(("FAILED", "ERROR"))]
     last = run.stdout.strip().splitlines()[-1:] or [run.stderr.strip()]
     detail = failed[0] if failed else last[0]
-    return Outcome(name, run.returncode != 0, seconds, detail)
+    return Outcome(name, run.returncode != 0, seconds, detail, failure_report(run.stdout, run.stderr))
+
+
+#: How much of pytest's failure report :func:`failure_report` keeps.
+REPORT_LINES = 120
+
+
+def failure_report(stdout: str, stderr: str) -> str:
+    """Pytest's FAILURES/ERRORS section onwards (or the end of its output), cut to REPORT_LINES."""
+    lines = stdout.splitlines()
+    start = next((i for i, ln in enumerate(lines) if re.fullmatch(r"=+ (FAILURES|ERRORS) =+", ln)),
+                 max(0, len(lines) - 20))
+    kept = lines[start:] + stderr.splitlines()[-20:]
+    if len(kept) > REPORT_LINES:
+        half = REPORT_LINES // 2
+        kept = [*kept[:half], f"... ({len(kept) - REPORT_LINES} lines left out) ...", *kept[-half:]]
+    return "\n".join(kept)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -155,6 +177,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-baseline", action="store_true", help="skip the run without a mutation")
     args = p.parse_args(argv)
     chosen = tuple(m for m in MUTATIONS if not args.only or args.only in m.name)
+    if not chosen:
+        print(f"no mutation's name contains {args.only!r}; --list shows them")
+        return 2
     check_patterns(chosen)
     if args.list:
         for m in chosen:
@@ -167,6 +192,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"baseline (no mutation): {verdict} in {base.seconds:.1f} s", flush=True)
         if base.killed:
             print(f"  the tests fail without a mutation: {base.detail}")
+            print(base.report)
             return 2
     width = max(len(m.name) for m in chosen)
     print(f"{'mutation':<{width}}  result    time  first failure", flush=True)
