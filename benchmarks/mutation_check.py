@@ -5,9 +5,10 @@ learner could get wrong — by an exact source replacement that must match exact
 check fails loudly when a pattern no longer matches: update it with the code). For each,
 ``namo_edu/`` is copied into a fresh temporary folder, the mutation applied to the copy, and
 a fast subset of the tests run against it (``PYTHONPATH`` and the working folder point to
-the copy; ``-x -q -p no:cacheprovider``, hypothesis seeded so that a rerun gives the same
-table). A mutation is **killed** when a test fails, and
-**survives** when they all pass; a survivor is a rule that no test checks.
+the copy; ``-x -q -p no:cacheprovider``, and Hypothesis's profile ``mutation`` of
+``tests/conftest.py``, derandomized, so that a rerun gives the same table, in CI or not).
+A mutation is **killed** when a test fails, and **survives** when they all pass; a
+survivor is a rule that no test checks.
 
 Run from the repository root::
 
@@ -140,8 +141,8 @@ def run_tests(mutation: Mutation | None, tests: tuple[str, ...] = TESTS) -> Outc
                                cwd=copy, env=env, capture_output=True, text=True, check=True).stdout.strip()
         if not Path(where).resolve().is_relative_to(copy.resolve()):
             raise RuntimeError(f"the tests would import {where}, not the mutated copy in {copy}")
-        args = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", "--hypothesis-seed=0",
-                "--rootdir", str(ROOT), "-c", str(ROOT / "pyproject.toml"),
+        args = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider",
+                "--hypothesis-profile=mutation", "--rootdir", str(ROOT), "-c", str(ROOT / "pyproject.toml"),
                 *(f"--deselect={ROOT / d}" for d in DESELECT), *(str(ROOT / t) for t in tests)]
         t0 = time.perf_counter()
         run = subprocess.run(args, cwd=copy, env=env, capture_output=True, text=True)

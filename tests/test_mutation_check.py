@@ -48,3 +48,15 @@ def test_a_name_no_mutation_has_is_one_line_and_exit_2(
 ) -> None:
     assert mc.main(["-k", "no such rule"]) == 2
     assert capsys.readouterr().out == "no mutation's name contains 'no such rule'; --list shows them\n"
+
+
+@pytest.mark.parametrize("ci", ["", "true"])
+def test_the_mutants_tests_run_the_same_in_ci_or_not(
+    mc: ModuleType, monkeypatch: pytest.MonkeyPatch, ci: str,
+) -> None:
+    """With ``CI`` set, Hypothesis derandomizes every test and a ``--hypothesis-seed`` turns into
+    a warning, an error here: the unmutated copy failed CI so. Its property tests must pass."""
+    monkeypatch.setenv("CI", ci) if ci else monkeypatch.delenv("CI", raising=False)
+    out = mc.run_tests(None, ("tests/test_se2.py",))
+    assert not out.killed, out.report
+    assert out.detail.startswith("7 passed")
