@@ -14,6 +14,12 @@ the queries, measured in the same run:
 * successes within the budget, ours vs OMPL's (target ≥);
 * collision checks per second for all three.
 
+Half the queries take 1–20 ms, where one timing is noisy (a query of 0.8 ms took 1.0 ms in
+one run of the same code). ``--repeat N`` (3 by default) runs every planner N times on a
+query that each solved within :data:`QUICK` seconds, with the same seed, hence the same work,
+and keeps its best time, as ``timeit`` does; the ratios are printed from the first runs
+alone as well.
+
 The metrics differ. Ours is √(dx² + dy² + (w·dθ)²) with w the robot's half-length
 (2.25 cm/rad); OMPL's SE(2) space sums ‖(dx, dy)‖ + 0.5·|dθ|. So OMPL's range and
 resolution allow a turn 4.5 times as large: its edges turn up to 2 rad and it checks a
@@ -32,6 +38,8 @@ import argparse
 import math
 import statistics
 import time
+from functools import partial
+from operator import itemgetter
 
 import numpy as np
 import shapely
@@ -47,6 +55,8 @@ SETTINGS = [(0.18, 0.8), (0.37, 0.5), (0.43, 0.4), (0.49, 0.3)]  # (clutter, sid
 STEP = 1.0
 RESOLUTION = 0.1
 NAMES = ("ours", "OMPL+shapely", "OMPL+our check", "OMPL+shapely, our metric")
+#: A query every planner solved within this many seconds is timed ``--repeat`` times.
+QUICK = 0.5
 
 
 def ours(scene: scenarios.Scenario, scale: float, seed: int, budget: float) -> tuple[bool, float, float]:
@@ -131,9 +141,12 @@ def main() -> None:
     ap.add_argument("--budget", type=float, default=5.0, help="seconds per query")
     ap.add_argument("--metric", choices=("ompl", "ours"), default="ompl",
                     help="'ours': also race OMPL (shapely check) with the heading weighted as in ours")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help=f"best of this many runs on a query every planner solves within {QUICK} s")
     args = ap.parse_args()
     Run = tuple[bool, float, float]  # solved, seconds, collision checks per second
-    rows: list[list[Run]] = []  # per query: ours, then each OMPL race
+    rows: list[list[Run]] = []  # per query: ours, then each OMPL race (best of the runs)
+    firsts: list[list[Run]] = []  # the same, first runs only
     for clutter, scale in SETTINGS:
         for seed in range(args.seeds):
             scene = scenarios.paper_room(clutter, seed, layout="grid")
@@ -141,23 +154,31 @@ def main() -> None:
             ends = np.array([scene.start.as_list(), scene.goal.as_list()])
             if ch.collides(ends, scene.robot.length * scale, scene.robot.width * scale).any():
                 continue  # not a query: the start or goal collides at this scale
-            runs = [ours(scene, scale, seed, args.budget), ompl(scene, scale, seed, args.budget),
-                    ompl(scene, scale, seed, args.budget, checker="ours")]
+            query = (scene, scale, seed, args.budget)
+            planners = [partial(ours, *query), partial(ompl, *query), partial(ompl, *query, checker="ours")]
             if args.metric == "ours":
-                runs.append(ompl(scene, scale, seed, args.budget, turn_weight=scene.robot.length / 2))
+                planners.append(partial(ompl, *query, turn_weight=scene.robot.length / 2))
+            first = [run() for run in planners]
+            runs = list(first)
+            if all(r[0] and r[1] <= QUICK for r in first):
+                for _ in range(args.repeat - 1):  # the same seed: the same work, timed again
+                    again = [run() for run in planners]
+                    runs = [min(best, new, key=itemgetter(1)) for best, new in zip(runs, again, strict=True)]
             rows.append(runs)
+            firsts.append(first)
             said = ", ".join(f"{n} {r[0]} {r[1] * 1e3:.2f} ms" for n, r in zip(NAMES, runs, strict=False))
             print(f"  {clutter:.0%} seed {seed}: {said}", flush=True)
-    print(f"queries: {len(rows)}")
+    print(f"queries: {len(rows)}; best of {args.repeat} runs where every planner solved within {QUICK} s")
     races = [(1, "OMPL with a shapely check"), (2, "OMPL with our single-pose check")]
     if args.metric == "ours":
         races.append((3, "OMPL with a shapely check and our metric's heading weight"))
     for k, name in races:
         both = [(r[0][1], r[k][1]) for r in rows if r[0][0] and r[k][0]]
-        ratios = [x / y for x, y in both]
-        med = statistics.median(ratios) if ratios else math.nan
+        med = statistics.median(x / y for x, y in both) if both else math.nan
+        once = [f[0][1] / f[k][1] for f in firsts if f[0][0] and f[k][0]]
         print(f"vs {name}: on the {len(both)} queries both solve, median time ratio ours/OMPL {med:.3f} "
-              f"(target <= 0.15); successes within {args.budget:g} s: ours {sum(r[0][0] for r in rows)}, "
+              f"(target <= 0.15; first runs alone {statistics.median(once) if once else math.nan:.3f}); "
+              f"successes within {args.budget:g} s: ours {sum(r[0][0] for r in rows)}, "
               f"OMPL {sum(r[k][0] for r in rows)} (target: ours >= OMPL)")
     print("collision checks per second (median): "
           + ", ".join(f"{n} {statistics.median(r[k][2] for r in rows):,.0f}"

@@ -23,23 +23,25 @@ from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from .events import Event
 from .planners import PlanResult
 from .tables import SUMMARY_HEADER, summarize
 from .trace import SearchTrace
 
-#: What a ``pruned`` event's reason contains → the rule's short name, and what one prune
-#: spares: ``"push"`` (one direction not simulated), ``"expansion"`` (a task not expanded:
-#: up to ``g`` pushes) or ``"sample"`` (a footprint sample dropped before any search: not
-#: counted). The planners write these reasons; a reason that matches none is "other".
-PRUNE_RULES: tuple[tuple[str, str, str], ...] = (
-    ("duplicate", "duplicate expansion", "expansion"),
-    ("cannot leave its region", "direction cannot clear", "push"),
-    ("has used its", "k pushes per object", "expansion"),
-    ("is already out of its region", "already out of its region", "expansion"),
-    ("which cannot be pushed", "footprint on a fixed object", "sample"),
-    ("still collides on the path", "path blocked after the pushes", "sample"),
-)
-_SPARES = {rule: spares for _, rule, spares in PRUNE_RULES}
+#: Each rule a ``pruned`` event names (:data:`namo_edu.events.PRUNE_RULES`) → its name in
+#: the comparison, and what one prune spares: ``"push"`` (one direction not simulated),
+#: ``"expansion"`` (a task not expanded: up to ``g`` pushes) or ``"sample"`` (a footprint
+#: sample dropped before any search: not counted). An event with no rule, or one this
+#: version does not know, counts as "other".
+PRUNE_RULES: dict[str, tuple[str, str]] = {
+    "duplicate": ("duplicate expansion", "expansion"),
+    "cannot-clear": ("direction cannot clear", "push"),
+    "k-pushes": ("k pushes per object", "expansion"),
+    "already-out": ("already out of its region", "expansion"),
+    "fixed-object": ("footprint on a fixed object", "sample"),
+    "path-blocked": ("path blocked after the pushes", "sample"),
+}
+_SPARES = dict(PRUNE_RULES.values())
 
 
 def exhaustive_nodes(n: int, g: int) -> int:
@@ -60,28 +62,27 @@ def exhaustive_nodes(n: int, g: int) -> int:
     return int((n * g) ** n)
 
 
-def prune_rule(reason: str) -> str:
-    """The rule a ``pruned`` event's reason names (see :data:`PRUNE_RULES`).
+def prune_rule(event: Event) -> str:
+    """The name of the rule a ``pruned`` event names (its ``rule``; see :data:`PRUNE_RULES`).
 
     Parameters
     ----------
-    reason
-        The event's ``reason`` field.
+    event
+        A ``pruned`` event of a trace.
 
     Returns
     -------
     str
-        The rule's short name, or ``"other"``.
+        The rule's name here, or ``"other"``.
 
     Examples
     --------
-    >>> prune_rule("o3 has used its 2 pushes")
+    >>> from namo_edu.events import Pruned
+    >>> prune_rule(Pruned(3, "o3", reason="o3 has used its 2 pushes", rule="k-pushes"))
     'k pushes per object'
     """
-    for prefix, rule, _ in PRUNE_RULES:
-        if prefix in reason:
-            return rule
-    return "other"
+    named = PRUNE_RULES.get(str(event.data.get("rule")))
+    return named[0] if named is not None else "other"
 
 
 @dataclass(frozen=True)
@@ -137,7 +138,7 @@ def search_effort(trace: SearchTrace, directions: int = 24) -> SearchEffort:
     """
     pushes = [e for e in trace.events if e.kind == "push"]
     cached = sum(1 for e in pushes if e.data.get("cached"))
-    pruned = Counter(prune_rule(str(e.data.get("reason", ""))) for e in trace.events if e.kind == "pruned")
+    pruned = Counter(prune_rule(e) for e in trace.events if e.kind == "pruned")
     expansions = sum(1 for e in trace.events if e.kind == "expand")
     return SearchEffort(len(pushes) - cached, cached, expansions, dict(sorted(pruned.items())), directions)
 

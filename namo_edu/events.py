@@ -311,9 +311,44 @@ class NodeExpanded(Recorded):
     kind: str = field(default="expand", init=False, repr=False, compare=False)
 
 
+#: The rules a :class:`Pruned` event names (its ``rule``), each with the words of the reason
+#: the planners write for it. The push search prunes a task (``duplicate``, ``already-out``,
+#: ``k-pushes``, Sec. III–IV-C) or one push direction (``cannot-clear``); the outer loop drops
+#: a footprint sample (``fixed-object``, ``path-blocked``). A trace file written before the
+#: field existed reads back with the rule its reason names (:func:`from_record`).
+PRUNE_RULES: dict[str, str] = {
+    "duplicate": "duplicate",
+    "already-out": "is already out of its region",
+    "k-pushes": "has used its",
+    "cannot-clear": "cannot leave its region",
+    "fixed-object": "which cannot be pushed",
+    "path-blocked": "still collides on the path",
+}
+
+
+def rule_of_reason(reason: str) -> str | None:
+    """The rule of :data:`PRUNE_RULES` whose words ``reason`` contains, or None.
+
+    Parameters
+    ----------
+    reason
+        A ``pruned`` event's reason, as the planners write it.
+
+    Returns
+    -------
+    str or None
+
+    Examples
+    --------
+    >>> rule_of_reason("o3 has used its 2 pushes"), rule_of_reason("something new")
+    ('k-pushes', None)
+    """
+    return next((rule for rule, words in PRUNE_RULES.items() if words in reason), None)
+
+
 @dataclass(frozen=True, slots=True)
 class Pruned(Recorded):
-    """Something skipped without a simulation, and why.
+    """Something skipped without a simulation, the rule that skipped it, and why.
 
     Parameters
     ----------
@@ -324,9 +359,20 @@ class Pruned(Recorded):
     placement : int, optional
         A footprint sample.
     reason : str
-        Why.
+        Why, in words.
+    rule : str, optional
+        The rule, a key of :data:`PRUNE_RULES` (a file of a later version may name others).
+        The planners always give it; :func:`from_record` reads a trace file's event without
+        one (a file older than the field) with the rule its reason names.
     queue : tuple of QueuedTask
         The BFS queue after the event, front first.
+
+    Examples
+    --------
+    >>> Pruned(3, "o14", reason="o14 has used its 1 pushes", rule="k-pushes").data
+    {'node': 3, 'object': 'o14', 'reason': 'o14 has used its 1 pushes', 'rule': 'k-pushes'}
+    >>> from_record("pruned", {"node": 3, "object": "o14", "reason": "o14 has used its 1 pushes"}).rule
+    'k-pushes'
     """
 
     node: int | None = None
@@ -334,6 +380,7 @@ class Pruned(Recorded):
     angle: float | None = None
     placement: int | None = None
     reason: str = ""
+    rule: str | None = None
     kind: str = field(default="pruned", init=False, repr=False, compare=False)
 
 
@@ -538,6 +585,8 @@ def from_record(kind: str, data: Mapping[str, Any], **derived: Any) -> TypedEven
     """
     cls = EVENT_TYPES[kind]
     names = {f.name for f in fields(cls) if f.init}
+    if cls is Pruned and "rule" not in data:  # a file older than the field: the reason's rule
+        data = {**data, "rule": rule_of_reason(str(data.get("reason", "")))}
     return cast("TypedEvent", cls(**{k: _frozen(v) for k, v in data.items() if k in names}, **derived))
 
 

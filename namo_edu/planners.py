@@ -401,7 +401,7 @@ def idbfs(
                 fixed = [o for o in ev.objects if not search.scenario.obstacle(o).movable]
                 if fixed:
                     trace.record(Pruned(placement=ev.index, reason=f"the path overlaps {', '.join(fixed)}, "
-                                        "which cannot be pushed"))
+                                        "which cannot be pushed", rule="fixed-object"))
                     continue
                 state, pushes = start, cast("tuple[PlannedPush, ...]", ())
                 if ev.objects:
@@ -748,7 +748,8 @@ def _full_size_fits(
         hits = CollisionChecker(scenario, state).collides(
             np.array([p.as_list() for p in check]), scenario.robot.length, scenario.robot.width)
         if hits.any():
-            trace.record(Pruned(placement=c.index, reason="the full-size robot still collides on the path"))
+            trace.record(Pruned(placement=c.index, reason="the full-size robot still collides on the path",
+                                rule="path-blocked"))
             return False
         return True
 

@@ -151,41 +151,31 @@ Rule = int | Callable[[Mapping[str, Any]], "int | None"]
 
 
 def _pruned_in_search(data: Mapping[str, Any]) -> int | None:
-    """A pruned task of the push search: its line follows from the reason.
+    """A pruned task of the push search: its line follows from its rule.
 
-    ``duplicate: …`` → 4, ``… already out of its region …`` → 5, ``… has used its … pushes`` → 6,
-    ``cannot leave its region in this direction`` (a direction, with an ``angle``) → 8; a
-    pruned footprint sample (``placement`` in the data, no ``node``) is no line of the push search.
+    ``duplicate`` → 4, ``already-out`` → 5, ``k-pushes`` → 6, ``cannot-clear`` (a direction,
+    with an ``angle``) → 8; a pruned footprint sample (``placement`` in the data, no ``node``)
+    is no line of the push search.
     """
     if "node" not in data:
         return None
-    reason = str(data.get("reason", ""))
-    if reason.startswith("duplicate"):
-        return 4
-    if "already out of its region" in reason:
-        return 5
-    if "has used its" in reason:
-        return 6
-    if "cannot leave its region" in reason:
-        return 8
-    return None
+    return _SEARCH_PRUNES.get(str(data.get("rule")))
+
+
+_SEARCH_PRUNES = {"duplicate": 4, "already-out": 5, "k-pushes": 6, "cannot-clear": 8}
+_OUTER_PRUNES = {"fixed-object": 6, "path-blocked": 10}
 
 
 def _pruned_outer(data: Mapping[str, Any]) -> int | None:
     """A pruned event in Algorithm 3: a footprint sample skipped, or the push search's call.
 
-    A sample (``placement`` in the data) over a fixed object (``… cannot be pushed``) → 6; one
-    whose full-size robot still collides after the pushes (``… still collides …``) → 10; a
-    pruned task or direction of the push search (``node`` in the data) → 8, the call it runs in.
+    A sample (``placement`` in the data) over a fixed object (``fixed-object``) → 6; one whose
+    full-size robot still collides after the pushes (``path-blocked``) → 10; a pruned task or
+    direction of the push search (``node`` in the data) → 8, the call it runs in.
     """
     if "node" in data:
         return 8
-    reason = str(data.get("reason", ""))
-    if "cannot be pushed" in reason:
-        return 6
-    if "still collides" in reason:
-        return 10
-    return None
+    return _OUTER_PRUNES.get(str(data.get("rule")))
 
 
 def _queued_in_search(data: Mapping[str, Any]) -> int:
@@ -258,7 +248,8 @@ def line_of(event: Event, listing: str) -> int | None:
     Examples
     --------
     >>> from namo_edu.events import Pruned, TaskQueued
-    >>> line_of(Pruned(placement=3, reason="the path overlaps shelf1, which cannot be pushed"), "idbfs")
+    >>> line_of(Pruned(placement=3, reason="the path overlaps shelf1, which cannot be pushed",
+    ...                rule="fixed-object"), "idbfs")
     6
     >>> line_of(TaskQueued(node=5, object="o13", level=2, position=0), "push_search")
     11

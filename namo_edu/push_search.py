@@ -942,8 +942,8 @@ class PushSearch:
             self._say(NodeExpanded(task.parent, task.obj, task.level, **self._task_fields(task)), queue)
             key = (task.start, task.obj, task.region, task.stack)
             if key in expanded:  # Sec. IV-C: a (state, object, region, goal) expanded before
-                self._prune(task, queue, "duplicate: this object was already pushed out of this "
-                            "region from this state")
+                self._prune(task, queue, "duplicate", "duplicate: this object was already pushed out of "
+                            "this region from this state")
                 continue
             expanded.add(key)
             if task.level not in levels_seen:
@@ -952,7 +952,8 @@ class PushSearch:
             if task.obj not in self.overlap(task.start, task.region):
                 # A push further down the chain already moved this object out of its region:
                 # there is nothing to push (Sec. III asks d > 0 of every push).
-                self._prune(task, queue, f"{task.obj} is already out of its region: no push needed")
+                self._prune(task, queue, "already-out", f"{task.obj} is already out of its region: no push "
+                            "needed")
                 if task.stack:  # Sec. IV-B means-end: go on up the chain, retry the object above
                     self._queue(queue, task.retry_above(task.parent, task.start, task.chain), 0)
                 elif self._fewer_on_footprint(sg, task.start):  # Sec. IV-C: the sub-goal test
@@ -960,7 +961,7 @@ class PushSearch:
                     return SubgoalSolution(task.chain, task.start)
                 continue
             if sg.used.get(task.obj, 0) + task.pushes_of_obj() >= sg.k_max:  # Sec. III: k pushes per object
-                self._prune(task, queue, f"{task.obj} has used its {sg.k_max} pushes")
+                self._prune(task, queue, "k-pushes", f"{task.obj} has used its {sg.k_max} pushes")
                 continue
             solution = self._expand(sg, task, queue)
             if solution is not None:
@@ -974,7 +975,7 @@ class PushSearch:
         for k, angle in enumerate(self.angles):
             if not self._can_leave(task.start, task.obj, angle, task.region):
                 self._say(Pruned(task.parent, task.obj, angle, reason="cannot leave its region in this "
-                                 "direction"), queue)
+                                 "direction", rule="cannot-clear"), queue)
                 continue
             out, cached = self._simulate(task.start, task.obj, k, task.region)
             after = self.overlap(out.state, sg.footprint, task.start, out.moved)
@@ -1052,8 +1053,9 @@ class PushSearch:
             queue.insert(position, task)
         self._say(TaskQueued(task.parent, task.obj, task.level, position, **self._task_fields(task)), queue)
 
-    def _prune(self, task: _Task, queue: _Queue, reason: str) -> None:
-        self._say(Pruned(task.parent, task.obj, reason=reason), queue)
+    def _prune(self, task: _Task, queue: _Queue, rule: str, reason: str) -> None:
+        """Record that ``rule`` (a key of ``events.PRUNE_RULES``) pruned the task, and why."""
+        self._say(Pruned(task.parent, task.obj, reason=reason, rule=rule), queue)
 
     def _record_root(self, sg: _Subgoal, state: WorldState) -> TraceNode:
         """The root node of a sub-goal's tree, and its SubgoalStarted event."""

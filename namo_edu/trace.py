@@ -9,8 +9,8 @@ A :class:`SearchTrace` holds
   outcome, the states before and after, and the animation frames;
 * ``events`` — every step in order, as the typed events of :mod:`namo_edu.events` (IDBFS
   depth raised, footprint sampled, sub-goal started, task queued, node expanded, push
-  simulated, blocking object found, pruned with the reason, sub-goal solved, plan found),
-  each with the BFS queue after it; the trace records what the search produces.
+  simulated, blocking object found, pruned with its rule and reason, sub-goal solved, plan
+  found), each with the BFS queue after it; the trace records what the search produces.
 
 Nothing here imports pymunk or a planner: a trace saved to JSON reloads and is stepped
 through anywhere. Queries such as :meth:`SearchTrace.queue_at` are pure functions of the
@@ -650,6 +650,8 @@ class _TraceReader(_Reader):
                 fields.update({"objects": "names", "overlap": "number"})
         elif kind == "pruned" and "placement" not in e:
             fields.update({"node": "node", "object": "name"})
+        if kind == "pruned" and "rule" in e:  # a file older than the field has none
+            fields["rule"] = "str"
         if "node" in e:
             fields.setdefault("node", "node")
         self.require(e, fld, tuple(fields))

@@ -5,7 +5,8 @@ The narration, view and widget tests read traces only, so they step through save
 breaks the planner's tests, not those of the explorers. The straight-line fixtures are
 still exactly what the planner produces (``tests/test_trace_offline.py`` checks it); the
 ``mincol`` one was recorded before RRT-Connect checked whole stretches in one call and
-before IDBFS reused its candidate paths across depths (issue #14), and stays as it was.
+before IDBFS reused its candidate paths across depths (issue #14), and stays as it was
+(only loaded and saved again once, which gave its prunes their ``rule`` field).
 The traces are shared between test modules: a test must never modify one.
 """
 

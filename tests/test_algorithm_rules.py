@@ -285,7 +285,7 @@ def audit_search(trace: SearchTrace, settings: SearchSettings) -> Audit:
             key = (front.start, front.obj, front.region, front.stack)
             nxt = events[idx + 1] if idx + 1 < len(events) else None
             duplicate = (nxt is not None and nxt.kind == "pruned"
-                         and str(nxt.data["reason"]).startswith("duplicate"))
+                         and nxt.data["rule"] == "duplicate")
             assert duplicate == (key in expanded), f"{where}: duplicate {duplicate}, seen {key in expanded}"
             expanded.add(key)
             seen.expansions += 1
@@ -293,15 +293,15 @@ def audit_search(trace: SearchTrace, settings: SearchSettings) -> Audit:
             if duplicate:
                 current = None
         elif ev.kind == "pruned" and current is not None:
-            reason = str(d["reason"])
+            rule = d["rule"]
             assert int(d["node"]) == current.node and d["object"] == current.obj, where
-            if "has used its" in reason:
+            if rule == "k-pushes":
                 assert k_max is not None
                 pushes = used.get(current.obj, 0) + sum(nodes[i].object == current.obj for i in current.chain)
                 assert pushes >= k_max, f"{where}: pruned after {pushes} of {k_max} pushes"
                 seen.k_pruned += 1
                 current = None
-            elif "already out of its region" in reason:
+            elif rule == "already-out":
                 out = overlapping(scene, states[current.start], geom(current.region))
                 assert current.obj not in out, where
                 after_out = True
@@ -423,7 +423,7 @@ def test_a_task_already_expanded_is_pruned_as_a_duplicate() -> None:
     assert expansions(trace) == [("o", 1), ("b", 2), ("o", 2), ("b", 2), ("o", 2), ("o", 2), ("b", 2),
                                  ("o", 2)]
     pruned = [e.data for e in trace.events
-              if e.kind == "pruned" and str(e.data["reason"]).startswith("duplicate")]
+              if e.kind == "pruned" and e.data["rule"] == "duplicate"]
     assert [d["object"] for d in pruned] == ["o", "o"]
     seen = audit_search(trace, s)
     assert (seen.expansions, seen.duplicates, seen.failed) == (8, 2, 1)
@@ -476,7 +476,7 @@ def test_k_pushes_per_object() -> None:
     one, trace1, s1 = clear(scene, TALL_BAND, 2, order=["a", "o"], pushes_per_object=1)
     assert not one.success and one.reason == "sub-goal o has no plan within Level 2"
     assert plan_of(one.pushes) == [("a", 90, 1)]
-    pruned = [e.data for e in trace1.events if e.kind == "pruned" and "has used its" in str(e.data["reason"])]
+    pruned = [e.data for e in trace1.events if e.kind == "pruned" and e.data["rule"] == "k-pushes"]
     assert [(d["object"], d["reason"]) for d in pruned] == [("a", "a has used its 1 pushes")]
     seen = audit_search(trace1, s1)
     assert (seen.k_pruned, seen.solved, seen.failed) == (1, 1, 1)

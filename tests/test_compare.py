@@ -6,6 +6,7 @@ import pytest
 from explorer_traces import MINCOL_OPTIONS
 
 from namo_edu import comparison, scenarios
+from namo_edu.events import PRUNE_RULES, Pruned, TraceEvent, from_record
 from namo_edu.planners import PlanResult, plan
 from namo_edu.widgets import Compare, Explorer
 
@@ -31,14 +32,27 @@ def test_search_effort_counts_the_fig3_search(fig3_results: list[PlanResult]) ->
     assert effort.spared_at_most() == 11  # a direction prune spares one push
 
 
-def test_prune_rules_name_every_reason_the_planners_write() -> None:
-    assert comparison.prune_rule("duplicate: this object was already pushed out of this region") == \
-        "duplicate expansion"
-    assert comparison.prune_rule("o3 is already out of its region: no push needed") == \
-        "already out of its region"
-    assert comparison.prune_rule("the path overlaps shelf1, which cannot be pushed") == \
-        "footprint on a fixed object"
-    assert comparison.prune_rule("something new") == "other"
+def test_every_rule_an_event_can_name_has_a_name_in_the_comparison() -> None:
+    assert set(comparison.PRUNE_RULES) == set(PRUNE_RULES)
+    assert comparison.prune_rule(Pruned(3, "o3", reason="o3 has used its 2 pushes", rule="k-pushes")) == \
+        "k pushes per object"
+    reworded = Pruned(placement=2, reason="a reason in other words", rule="fixed-object")
+    assert comparison.prune_rule(reworded) == "footprint on a fixed object"
+    assert comparison.prune_rule(Pruned(3, "o3", reason="something new")) == "other"
+    assert comparison.prune_rule(TraceEvent("pruned", {"reason": "new", "rule": "a later rule"})) == "other"
+
+
+def test_a_trace_file_without_rules_reads_back_with_the_rule_each_reason_names() -> None:
+    """The reasons the planners wrote before events had a rule (namo_edu 0.x trace files)."""
+    old = {"duplicate: this object was already pushed out of this region from this state": "duplicate",
+           "o3 is already out of its region: no push needed": "already-out",
+           "o3 has used its 2 pushes": "k-pushes",
+           "cannot leave its region in this direction": "cannot-clear",
+           "the path overlaps shelf1, which cannot be pushed": "fixed-object",
+           "the full-size robot still collides on the path": "path-blocked"}
+    for reason, rule in old.items():
+        ev = from_record("pruned", {"node": 4, "object": "o3", "reason": reason})
+        assert isinstance(ev, Pruned) and ev.rule == rule and ev.data["rule"] == rule, reason
 
 
 def test_the_table_has_a_row_per_planner(fig3_results: list[PlanResult]) -> None:

@@ -118,6 +118,8 @@ BAD_TRACES = [
     ("fig4_straight_seed0", _set("states.2", [[1.0, 2.0, 0.0]]), "states[2]",
      "must hold 4 poses (one per object of the scene), got 1"),
     ("fig4_straight_seed0", _set("nodes.3.before", DROP), "nodes[3].before", "missing required key"),
+    ("fig4_straight_seed0", _set("events.23.rule", 5), "events[23].rule",
+     "must be a string, got the number 5"),
     ("fig4_straight_seed0", _set("nodes.3.before", 57), "nodes[3].before",
      "must be the index of a state (0 … 5), got 57"),
     ("fig4_straight_seed0", _set("nodes.3.id", 4), "nodes[3].id",

@@ -166,7 +166,7 @@ def twice() -> dict[int | None, PlanResult]:
 
 
 def _used_up(trace: SearchTrace) -> list[dict[str, Any]]:
-    return [ev.data for ev in trace.events if ev.kind == "pruned" and "has used its" in ev.data["reason"]]
+    return [ev.data for ev in trace.events if ev.kind == "pruned" and ev.data["rule"] == "k-pushes"]
 
 
 def test_k_pushes_per_object_two_pushes_of_b_succeed_and_one_is_pruned(

@@ -21,7 +21,7 @@ from player_helpers import players
 
 import namo_edu
 from namo_edu import pseudocode as pc
-from namo_edu.events import EVENT_TYPES, TraceEvent
+from namo_edu.events import EVENT_TYPES, PRUNE_RULES, TraceEvent, rule_of_reason
 from namo_edu.planners import plan
 from namo_edu.scenarios import fig3_scene
 from namo_edu.trace import SearchTrace
@@ -80,8 +80,8 @@ def _event_calls() -> Iterator[tuple[str, str, dict[str, ast.expr]]]:
     """Every typed event the package's source builds: ``NodeExpanded(…)``, ``Pruned(…)``, …
 
     Yields the place, the kind and the arguments by field name (positional ones named by the
-    class's fields). The push search's ``self._prune(task, queue, reason)`` builds a pruned
-    task event (with a node): it counts as one.
+    class's fields). The push search's ``self._prune(task, queue, rule, reason)`` builds a
+    pruned task event (with a node): it counts as one.
     """
     for path in sorted(PACKAGE.rglob("*.py")):
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
@@ -96,8 +96,8 @@ def _event_calls() -> Iterator[tuple[str, str, dict[str, ast.expr]]]:
                 args = dict(zip(names, node.args, strict=False))
                 args.update({kw.arg: kw.value for kw in node.keywords if kw.arg})
                 yield where, CLASS_KINDS[name], args
-            elif name == "_prune" and len(node.args) == 3:
-                yield where, "pruned", {"node": node.args[0], "reason": node.args[2]}
+            elif name == "_prune" and len(node.args) == 4:
+                yield where, "pruned", {"node": node.args[0], "rule": node.args[2], "reason": node.args[3]}
 
 
 def _literal_text(node: ast.expr) -> str:
@@ -110,28 +110,34 @@ def _literal_text(node: ast.expr) -> str:
 
 
 def test_every_event_in_the_source_has_a_line() -> None:
-    """Each event the source builds has a row; each pruned reason maps to the line that prunes."""
+    """Each event the source builds has a row; each pruned event names its rule, which maps to
+    the line that prunes, and its reason holds the rule's words (so that a trace file older
+    than the ``rule`` field reads back with the same rule)."""
     calls = list(_event_calls())
     assert len(calls) >= 20, [where for where, _, _ in calls]  # planners.py and push_search.py
-    kinds = set()
+    kinds, rules = set(), set()
     for where, kind, keys in calls:
         kinds.add(kind)
         assert kind in pc.EVENT_LINES, f"{where}: builds {kind!r}, which has no row in EVENT_LINES"
         if kind != "pruned" or isinstance(keys["reason"], ast.Name):
-            continue  # (a helper forwarding its reason: its callers are checked)
-        reason = _literal_text(keys["reason"])
+            continue  # (a helper forwarding its rule and reason: its callers are checked)
+        named = keys.get("rule")
+        assert isinstance(named, ast.Constant), f"{where}: a pruned event without its rule"
+        rule, reason = str(named.value), _literal_text(keys["reason"])
+        assert rule in PRUNE_RULES and rule_of_reason(reason) == rule, (where, rule, reason)
+        rules.add(rule)
         if "node" in keys:  # a task or direction of the push search
-            data = {"node": 0, "object": "o1", "reason": reason}
+            data = {"node": 0, "object": "o1", "reason": reason, "rule": rule}
             if "angle" in keys:
                 data["angle"] = 0.0
             line = pc.line_of(TraceEvent("pruned", data), "push_search")
-            assert line is not None, f"{where}: pruned {reason!r} has no line of the push search"
-            want = {"duplicate": 4, "already out": 5, "has used": 6, "cannot leave": 8}
-            assert [v for k, v in want.items() if k in reason] == [line], (where, reason, line)
+            want = {"duplicate": 4, "already-out": 5, "k-pushes": 6, "cannot-clear": 8}
+            assert line == want[rule], (where, rule, line)
         else:  # a footprint sample
-            line = pc.line_of(TraceEvent("pruned", {"placement": 0, "reason": reason}), "idbfs")
-            assert line in (6, 10), f"{where}: pruned sample {reason!r} has no line of Algorithm 3"
+            line = pc.line_of(TraceEvent("pruned", {"placement": 0, "reason": reason, "rule": rule}), "idbfs")
+            assert line == {"fixed-object": 6, "path-blocked": 10}[rule], (where, rule, line)
     assert kinds == set(pc.EVENT_LINES) == set(EVENT_TYPES)
+    assert rules == set(PRUNE_RULES)  # every rule is one the planners write
 
 
 @pytest.mark.parametrize("data, line", [
@@ -148,6 +154,7 @@ def test_where_a_task_is_queued_says_which_line_queued_it(data: dict, line: int)
 def test_unknown_kinds_and_reasons_have_no_line() -> None:
     assert pc.event_lines(TraceEvent("teleport", {})) == {}
     assert pc.line_of(TraceEvent("pruned", {"node": 1, "reason": "it felt like it"}), "push_search") is None
+    assert pc.line_of(TraceEvent("pruned", {"node": 1, "rule": "a later rule"}), "push_search") is None
 
 
 def test_the_listings_are_short_and_in_the_papers_words() -> None:
@@ -169,13 +176,12 @@ def test_every_line_of_the_search_listings_is_reached_by_some_event() -> None:
         TraceEvent("shrink", {"success": False}), TraceEvent("placement", {"objects": [], "depth": 1}),
         TraceEvent("placement", {"objects": ["o1"], "depth": 0}),
         TraceEvent("placement", {"objects": ["o1"], "depth": 1}),
-        TraceEvent("pruned", {"placement": 0, "reason": "the path overlaps shelf1, which cannot be pushed"}),
-        TraceEvent("pruned", {"placement": 0, "reason": "the full-size robot still collides on the path"}),
-        TraceEvent("pruned", {"node": 0, "reason": "duplicate: …"}),
-        TraceEvent("pruned", {"node": 0, "reason": "o1 is already out of its region: no push needed"}),
-        TraceEvent("pruned", {"node": 0, "reason": "o1 has used its 2 pushes"}),
-        TraceEvent("pruned", {"node": 0, "angle": 0.0,
-                              "reason": "cannot leave its region in this direction"}),
+        TraceEvent("pruned", {"placement": 0, "rule": "fixed-object"}),
+        TraceEvent("pruned", {"placement": 0, "rule": "path-blocked"}),
+        TraceEvent("pruned", {"node": 0, "rule": "duplicate"}),
+        TraceEvent("pruned", {"node": 0, "rule": "already-out"}),
+        TraceEvent("pruned", {"node": 0, "rule": "k-pushes"}),
+        TraceEvent("pruned", {"node": 0, "angle": 0.0, "rule": "cannot-clear"}),
         TraceEvent("subgoal", {}), TraceEvent("queued", {"level": 1}), TraceEvent("queued", {"level": 2}),
         TraceEvent("queued", {"level": 2, "position": 0}), TraceEvent("level", {}), TraceEvent("expand", {}),
         TraceEvent("push", {}), TraceEvent("blocker", {}), TraceEvent("solved", {}),

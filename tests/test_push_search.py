@@ -134,6 +134,7 @@ def test_the_search_prunes_and_counts(fig4: PlanResult) -> None:
     reasons = {ev.data["reason"] for ev in tr.events if ev.kind == "pruned"}
     assert "cannot leave its region in this direction" in reasons
     assert any("cannot be pushed" in r for r in reasons)  # placements over the shelves
+    assert {ev.data["rule"] for ev in tr.events if ev.kind == "pruned"} == {"cannot-clear", "fixed-object"}
     simulated = [n for n in tr.nodes if n.status != "root" and not n.cached]
     assert len(simulated) == fig4.stats["pushes_simulated"]
     assert fig4.stats["nodes"] == len(tr.nodes)

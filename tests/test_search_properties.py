@@ -101,7 +101,7 @@ def test_no_task_is_expanded_twice_and_only_repeats_are_pruned(result: PlanResul
             continue
         task = (ev.state, ev.object, ev.region, ev.stack)
         nxt = events[k + 1]
-        duplicate = isinstance(nxt, Pruned) and nxt.reason.startswith("duplicate")
+        duplicate = isinstance(nxt, Pruned) and nxt.rule == "duplicate"
         assert duplicate == (task in seen), (k, task)
         seen.add(task)
 
