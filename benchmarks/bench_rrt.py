@@ -29,7 +29,7 @@ adds a third OMPL race, with the shapely check and the heading weighted by w
 and a resolution of 0.1 mean about what they mean for ours.
 
 Needs the optional extra: ``pip install -e '.[bench]'`` (OMPL 2.0.1).
-Run: ``python benchmarks/bench_rrt.py [--seeds 10] [--budget 5] [--metric ours]``.
+Run: ``python benchmarks/bench_rrt.py [--seeds 10] [--budget 5] [--metric ours] [--repeat 3]``.
 """
 
 from __future__ import annotations

@@ -150,6 +150,12 @@ HANDOFF_LINE = 11
 Rule = int | Callable[[Mapping[str, Any]], "int | None"]
 
 
+#: A pruned event's rule (``namo_edu.events.PRUNE_RULES``) → its line: of the push search
+#: (a task or a direction), of Algorithm 3 (a footprint sample).
+_SEARCH_PRUNES = {"duplicate": 4, "already-out": 5, "k-pushes": 6, "cannot-clear": 8}
+_OUTER_PRUNES = {"fixed-object": 6, "path-blocked": 10}
+
+
 def _pruned_in_search(data: Mapping[str, Any]) -> int | None:
     """A pruned task of the push search: its line follows from its rule.
 
@@ -160,10 +166,6 @@ def _pruned_in_search(data: Mapping[str, Any]) -> int | None:
     if "node" not in data:
         return None
     return _SEARCH_PRUNES.get(str(data.get("rule")))
-
-
-_SEARCH_PRUNES = {"duplicate": 4, "already-out": 5, "k-pushes": 6, "cannot-clear": 8}
-_OUTER_PRUNES = {"fixed-object": 6, "path-blocked": 10}
 
 
 def _pruned_outer(data: Mapping[str, Any]) -> int | None:
