@@ -17,10 +17,8 @@ Screenshots go to ``test-artifacts/`` (``NAMO_EDU_SHOT_DIR`` overrides).
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import re
-import sys
 import types
 from collections.abc import Callable
 from pathlib import Path
@@ -28,6 +26,7 @@ from pathlib import Path
 import pytest
 
 pytest.importorskip("playwright.sync_api", reason="needs the browser extra: pip install -e '.[browser]'")
+from file_modules import load  # noqa: E402
 from playwright.sync_api import Page, Request, Route, expect  # noqa: E402
 
 pytestmark = pytest.mark.browser
@@ -44,14 +43,7 @@ STEP_RE = re.compile(r"step (\d+)/(\d+)$")
 
 def _docs_build() -> types.ModuleType:
     """``tests/docs_build.py``, the session's site builder (this folder is not a package)."""
-    if "docs_build" in sys.modules:
-        return sys.modules["docs_build"]
-    spec = importlib.util.spec_from_file_location("docs_build", REPO / "tests" / "docs_build.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["docs_build"] = module
-    spec.loader.exec_module(module)
-    return module
+    return load("docs_build", REPO / "tests" / "docs_build.py")
 
 
 def _offline(page: Page, base: str) -> list[str]:
